@@ -1,0 +1,16 @@
+//! Backends: how contacts are found. The integrator and the contact laws are the same code
+//! for every backend, so comparing backends isolates contact detection.
+
+pub mod rapier;
+
+use crate::dynamics::{GrainState, Interactions};
+
+/// A way of finding every contact of the current positions and evaluating it.
+pub trait Backend {
+    /// Short name used in outputs (`rapier`, `kernel`).
+    fn name(&self) -> &'static str;
+
+    /// Evaluate all contact forces at the current positions `s.x` into `s.f` / `s.t`,
+    /// through `ia` (which holds the laws and histories).
+    fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions);
+}

@@ -1,0 +1,137 @@
+//! A material pair's composed contact law and the table of all pairs of a run.
+//!
+//! The pair-derived constants (E*, G*, ζ from e) are computed once here at setup; the hot
+//! loop only calls [`PairLaw::evaluate`], which dispatches statically on small enums.
+
+use super::damping::{zeta_for, Shape};
+use super::normal::{Generalized, Hertz, HertzMindlin, LinearSpringDashpot, NormalLaw, WaltonBraun};
+use super::rolling::{ConstantTorque, RollingLaw, SpringDashpot};
+use super::tangential::{Coulomb, GeneralizedTangential, LinearSpring, Mindlin, TangentialLaw};
+use super::{ContactOutput, ContactState, Kinematics, PairGeometry};
+use crate::model::{Material, Model, NormalLawKind, RollingLawKind, TangentialLawKind};
+
+/// Everything needed to evaluate one contact of a material pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairLaw {
+    /// Normal law.
+    pub normal: NormalLaw,
+    /// Tangential law.
+    pub tangential: TangentialLaw,
+    /// Rolling law.
+    pub rolling: RollingLaw,
+    /// Friction coefficients.
+    pub friction: Coulomb,
+    /// Clamp attractive normal force to zero.
+    pub clamp: bool,
+}
+
+impl PairLaw {
+    /// Forces and torques on grain i for this contact; updates its state.
+    #[inline]
+    pub fn evaluate(&self, g: &PairGeometry, k: &Kinematics, s: &mut ContactState) -> ContactOutput {
+        let nf = self.normal.force(g, k, s);
+        let total = nf.total();
+        let clamped = self.clamp && total < 0.0;
+        let fn_n = if clamped { 0.0 } else { total };
+        let ft = self.tangential.force(g, k, fn_n, &self.friction, s);
+        let m_roll = self.rolling.torque(g, k, fn_n, nf.stiffness, s);
+        let (elastic, viscous) = if clamped { (0.0, 0.0) } else { (nf.elastic, nf.viscous) };
+        ContactOutput { fn_n, fn_elastic: elastic, fn_viscous: viscous, ft, m_roll }
+    }
+}
+
+/// Effective Young's modulus: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (Pa).
+pub fn effective_young(a: &Material, b: &Material) -> f64 {
+    1.0 / ((1.0 - a.poisson * a.poisson) / a.young_pa + (1.0 - b.poisson * b.poisson) / b.young_pa)
+}
+
+/// Effective shear modulus: 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂, G = E/(2(1+ν)) (Pa).
+pub fn effective_shear(a: &Material, b: &Material) -> f64 {
+    let g = |m: &Material| m.young_pa / (2.0 * (1.0 + m.poisson));
+    1.0 / ((2.0 - a.poisson) / g(a) + (2.0 - b.poisson) / g(b))
+}
+
+/// The composed laws of every material pair of a run, `n × n`, symmetric.
+#[derive(Clone, Debug)]
+pub struct PairTable {
+    n: usize,
+    laws: Vec<PairLaw>,
+}
+
+impl PairTable {
+    /// Compute all pair constants from the model.
+    pub fn new(model: &Model) -> Self {
+        let n = model.materials.len();
+        let mut laws = Vec::with_capacity(n * n);
+        for a in 0..n {
+            for b in 0..n {
+                laws.push(Self::pair_law(model, a as u16, b as u16));
+            }
+        }
+        PairTable { n, laws }
+    }
+
+    /// The law of materials `a` and `b`.
+    #[inline]
+    pub fn get(&self, a: u16, b: u16) -> &PairLaw {
+        &self.laws[a as usize * self.n + b as usize]
+    }
+
+    /// All pair laws (for the time-step limits).
+    pub fn iter(&self) -> impl Iterator<Item = (u16, u16, &PairLaw)> {
+        let n = self.n;
+        self.laws.iter().enumerate().map(move |(i, l)| ((i / n) as u16, (i % n) as u16, l))
+    }
+
+    fn pair_law(model: &Model, a: u16, b: u16) -> PairLaw {
+        let (ma, mb) = (&model.materials[a as usize], &model.materials[b as usize]);
+        let c = model.pair(a, b);
+        let laws = &model.laws;
+        let clamp = laws.clamp_attractive;
+        let e_star = effective_young(ma, mb);
+        let g_star = effective_shear(ma, mb);
+        let (normal, zeta) = match laws.normal {
+            NormalLawKind::Linear { stiffness_n_m } => {
+                let zeta = zeta_for(Shape::Linear, c.restitution, clamp);
+                (NormalLaw::Linear(LinearSpringDashpot { k: stiffness_n_m, zeta }), zeta)
+            }
+            NormalLawKind::Hertz => (NormalLaw::Hertz(Hertz { e_star }), 0.0),
+            NormalLawKind::HertzMindlin => {
+                let zeta = zeta_for(Shape::Hertz, c.restitution, clamp);
+                (NormalLaw::HertzMindlin(HertzMindlin { e_star, zeta }), zeta)
+            }
+            NormalLawKind::WaltonBraun { k_load_n_m } => {
+                let k_unload = k_load_n_m / (c.restitution * c.restitution);
+                (NormalLaw::WaltonBraun(WaltonBraun { k_load: k_load_n_m, k_unload }), 0.0)
+            }
+            NormalLawKind::Generalized { k, alpha, c: damp } => {
+                (NormalLaw::Generalized(Generalized { k, alpha, c: damp }), 0.0)
+            }
+        };
+        let tangential = match laws.tangential {
+            TangentialLawKind::None => TangentialLaw::None,
+            TangentialLawKind::Spring { stiffness_n_m } => {
+                TangentialLaw::Spring(LinearSpring { k: stiffness_n_m, zeta })
+            }
+            TangentialLawKind::Mindlin => TangentialLaw::Mindlin(Mindlin { g_star, zeta }),
+            TangentialLawKind::Generalized { k, beta, c: damp } => {
+                TangentialLaw::Generalized(GeneralizedTangential { k, beta, c: damp })
+            }
+        };
+        let rolling = match laws.rolling {
+            _ if c.mu_rolling == 0.0 => RollingLaw::None,
+            RollingLawKind::None => RollingLaw::None,
+            RollingLawKind::ConstantTorque => RollingLaw::ConstantTorque(ConstantTorque { mu_r: c.mu_rolling }),
+            RollingLawKind::SpringDashpot { damping } => {
+                RollingLaw::SpringDashpot(SpringDashpot { mu_r: c.mu_rolling, damping })
+            }
+        };
+        PairLaw {
+            normal,
+            tangential,
+            rolling,
+            friction: Coulomb::new(c.mu_static, c.mu_dynamic, &laws.friction),
+            clamp,
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! Grain state, time integration, time-step limits and the per-contact force evaluation,
+//! shared by both backends.
+
+pub mod integrator;
+pub mod interact;
+pub mod state;
+pub mod timestep;
+
+pub use integrator::VelocityVerlet;
+pub use interact::{Interactions, StepStats, WallContact};
+pub use state::GrainState;

@@ -1,0 +1,107 @@
+//! The dynamic state of all grains, struct-of-arrays, indexed by grain id.
+
+use crate::math::{Quat, Vec3};
+use crate::model::{Model};
+
+/// Dynamic state of every grain.
+///
+/// During the force evaluation of a step `v`/`w` hold the half-step velocities
+/// v(n+½) and `v_pred`/`w_pred` the predicted end-of-step velocities (see
+/// [`super::VelocityVerlet`]); between steps `v`/`w` are the velocities at the step.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct GrainState {
+    /// Time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Radius (m).
+    pub radius: Vec<f64>,
+    /// Mass (kg).
+    pub mass: Vec<f64>,
+    /// Moment of inertia of a solid sphere, (2/5) m r² (kg m²).
+    pub inertia: Vec<f64>,
+    /// Material id.
+    pub material: Vec<u16>,
+    /// Species id.
+    pub species: Vec<u16>,
+    /// Rotation held fixed.
+    pub rotation_locked: Vec<bool>,
+    /// Position (m).
+    pub x: Vec<Vec3>,
+    /// Velocity (m/s).
+    pub v: Vec<Vec3>,
+    /// Angular velocity (rad/s).
+    pub w: Vec<Vec3>,
+    /// Orientation.
+    pub q: Vec<Quat>,
+    /// Predicted velocity at the force time (m/s).
+    pub v_pred: Vec<Vec3>,
+    /// Predicted angular velocity at the force time (rad/s).
+    pub w_pred: Vec<Vec3>,
+    /// Contact force on each grain at the current positions (N), gravity excluded.
+    pub f: Vec<Vec3>,
+    /// Contact torque on each grain (N m).
+    pub t: Vec<Vec3>,
+    /// Impulse corrections of contacts that start or end within the step (N s), added to
+    /// the velocity in the final kick (see `Interactions::edge_impulse`).
+    pub impulse: Vec<Vec3>,
+}
+
+impl GrainState {
+    /// Initial state of the model's grains (forces zero until the first evaluation).
+    pub fn new(model: &Model) -> Self {
+        let g = &model.grains;
+        let n = g.len();
+        let mass: Vec<f64> = (0..n)
+            .map(|i| {
+                let rho = model.materials[g.material[i] as usize].density_kg_m3;
+                rho * 4.0 / 3.0 * std::f64::consts::PI * g.radius[i].powi(3)
+            })
+            .collect();
+        let inertia = (0..n).map(|i| 0.4 * mass[i] * g.radius[i] * g.radius[i]).collect();
+        GrainState {
+            time: 0.0,
+            step: 0,
+            radius: g.radius.clone(),
+            mass,
+            inertia,
+            material: g.material.clone(),
+            species: g.species.clone(),
+            rotation_locked: g.rotation_locked.clone(),
+            x: g.position.clone(),
+            v: g.velocity.clone(),
+            w: g.angular_velocity.clone(),
+            q: vec![Quat::IDENTITY; n],
+            v_pred: g.velocity.clone(),
+            w_pred: g.angular_velocity.clone(),
+            f: vec![Vec3::ZERO; n],
+            t: vec![Vec3::ZERO; n],
+            impulse: vec![Vec3::ZERO; n],
+        }
+    }
+
+    /// Number of grains.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no grains.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Translational kinetic energy Σ ½ m v² (J).
+    pub fn ke_trans(&self) -> f64 {
+        self.mass.iter().zip(&self.v).map(|(m, v)| 0.5 * m * v.length_squared()).sum()
+    }
+
+    /// Rotational kinetic energy Σ ½ I ω² (J).
+    pub fn ke_rot(&self) -> f64 {
+        self.inertia.iter().zip(&self.w).map(|(i, w)| 0.5 * i * w.length_squared()).sum()
+    }
+
+    /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
+    pub fn pe_grav(&self, gravity: Vec3) -> f64 {
+        self.mass.iter().zip(&self.x).map(|(m, x)| -m * gravity.dot(*x)).sum()
+    }
+}

@@ -1,0 +1,54 @@
+//! Walls: analytic surfaces and triangle meshes.
+
+use std::sync::Arc;
+
+use crate::geometry::mesh::TriMeshData;
+use crate::math::Vec3;
+
+/// The shape of a wall.
+#[derive(Clone, Debug, serde::Serialize)]
+pub enum WallShape {
+    /// Infinite plane through `point`; grains live on the side `normal` points to.
+    Plane {
+        /// A point of the plane (m).
+        point: Vec3,
+        /// Unit normal pointing into the grains' side.
+        normal: Vec3,
+    },
+    /// Finite cylinder, grains inside; its axis runs from `base` along `axis` for `height`.
+    /// With `bottom`, a flat bottom at `base` with a central circular orifice of
+    /// `orifice_radius_m` (0 = closed).
+    Cylinder {
+        /// Centre of the bottom end (m).
+        base: Vec3,
+        /// Unit axis direction (from the bottom up).
+        axis: Vec3,
+        /// Inner radius (m).
+        radius_m: f64,
+        /// Height (m).
+        height_m: f64,
+        /// Whether there is a flat bottom at `base`.
+        bottom: bool,
+        /// Orifice radius in the bottom (m), 0 for a closed bottom.
+        orifice_radius_m: f64,
+    },
+    /// Static triangle mesh (already scaled and placed in world coordinates).
+    Mesh {
+        /// The triangles.
+        #[serde(skip)]
+        mesh: Arc<TriMeshData>,
+        /// Where it was read from.
+        source: String,
+    },
+}
+
+/// A wall of the scene.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Wall {
+    /// Name used in outputs.
+    pub name: String,
+    /// Material id.
+    pub material: u16,
+    /// Shape.
+    pub shape: WallShape,
+}

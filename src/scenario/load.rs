@@ -1,0 +1,235 @@
+//! Reading a scenario file: JSON parsing, version check, typed decoding with field paths,
+//! then validation into a [`Model`]; and the [`ScenarioError`] every step reports.
+
+use std::path::{Path, PathBuf};
+
+use crate::geometry::mesh_io::MeshError;
+use crate::model::Model;
+
+use super::file::ScenarioFile;
+use super::validate;
+
+/// The only scenario format version this build reads.
+pub const FORMAT_VERSION: u64 = 1;
+
+/// Why a scenario could not be loaded. Its `Display` is one line naming the file, the
+/// position or field, what is wrong and, where there is one, how to fix it.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{}: cannot read the scenario file: {source}", path.display())]
+    Io {
+        /// The scenario file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The text is not valid JSON.
+    #[error("{}:{line}:{column}: {message}", path.display())]
+    Syntax {
+        /// The scenario file.
+        path: PathBuf,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// What the JSON parser found.
+        message: String,
+    },
+    /// Valid JSON that does not match the format: a wrong type, an unknown or missing field,
+    /// an unknown keyword.
+    #[error("{}:{line}:{column}: {}: {message}", path.display(), shown_path(field_path))]
+    Type {
+        /// The scenario file.
+        path: PathBuf,
+        /// Line (1-based) where decoding stopped.
+        line: usize,
+        /// Column (1-based) where decoding stopped.
+        column: usize,
+        /// Field path such as `materials[0].poisson` (empty for the top level).
+        field_path: String,
+        /// What was wrong.
+        message: String,
+    },
+    /// A well-formed value that makes no sense (out of range, unknown name, overlap, ...).
+    #[error("{}: {field_path}{}{problem}. Fix: {fix}.", path.display(), joiner(problem))]
+    Invalid {
+        /// The scenario file.
+        path: PathBuf,
+        /// Field path such as `materials[0].poisson`.
+        field_path: String,
+        /// What is wrong: either `= VALUE ...` about the field's value (`= 0.6 is out of
+        /// range: ...`), or a sentence about the field (`could place only ...`).
+        problem: String,
+        /// What to do about it.
+        fix: String,
+    },
+    /// A mesh wall's file could not be loaded.
+    #[error(
+        "{}: {field_path}: {source} (mesh paths in a scenario are relative to the scenario \
+         file's folder)",
+        path.display()
+    )]
+    Mesh {
+        /// The scenario file.
+        path: PathBuf,
+        /// Field path of the mesh file, e.g. `walls[2].mesh.file`.
+        field_path: String,
+        /// The mesh loader's error (it names the mesh file).
+        #[source]
+        source: MeshError,
+    },
+    /// `version` is missing or not 1.
+    #[error("{}", version_message(path, found.as_deref()))]
+    Version {
+        /// The scenario file.
+        path: PathBuf,
+        /// The version value as written (JSON text), `None` when the field is missing.
+        found: Option<String>,
+    },
+}
+
+fn shown_path(field_path: &str) -> &str {
+    if field_path.is_empty() { "top level" } else { field_path }
+}
+
+fn joiner(problem: &str) -> &'static str {
+    if problem.starts_with('=') { " " } else { ": " }
+}
+
+fn version_message(path: &Path, found: Option<&str>) -> String {
+    match found {
+        None => format!(
+            "{}: \"version\" is missing. Fix: add \"version\": {FORMAT_VERSION} at the top level \
+             of the file.",
+            path.display()
+        ),
+        Some(v) => format!(
+            "{}: version = {v} is not supported: this mixdem reads scenario format version \
+             {FORMAT_VERSION}. Fix: write the file in the version-{FORMAT_VERSION} format and \
+             set \"version\": {FORMAT_VERSION}.",
+            path.display()
+        ),
+    }
+}
+
+impl ScenarioError {
+    /// The field path the error is about (`materials[0].poisson`, `version`, ...), if any.
+    pub fn field_path(&self) -> Option<&str> {
+        match self {
+            ScenarioError::Type { field_path, .. }
+            | ScenarioError::Invalid { field_path, .. }
+            | ScenarioError::Mesh { field_path, .. } => {
+                (!field_path.is_empty()).then_some(field_path.as_str())
+            }
+            ScenarioError::Version { .. } => Some("version"),
+            ScenarioError::Io { .. } | ScenarioError::Syntax { .. } => None,
+        }
+    }
+
+    /// The scenario file the error is about.
+    pub fn path(&self) -> &Path {
+        match self {
+            ScenarioError::Io { path, .. }
+            | ScenarioError::Syntax { path, .. }
+            | ScenarioError::Type { path, .. }
+            | ScenarioError::Invalid { path, .. }
+            | ScenarioError::Mesh { path, .. }
+            | ScenarioError::Version { path, .. } => path,
+        }
+    }
+}
+
+/// Read, check and build the scenario at `path` (mesh files are resolved relative to its
+/// folder).
+pub fn load_path(path: &Path) -> Result<Model, ScenarioError> {
+    let bytes = std::fs::read(path).map_err(|source| ScenarioError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let text = match std::str::from_utf8(&bytes) {
+        Ok(text) => text,
+        Err(e) => {
+            let (line, column) = line_column(&bytes[..e.valid_up_to()]);
+            return Err(ScenarioError::Syntax {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message: "invalid UTF-8 (save the file as UTF-8)".to_string(),
+            });
+        }
+    };
+    load_str(text, path)
+}
+
+/// Check and build a scenario from its text. `origin` is the file path used in messages, for
+/// the default name and for resolving mesh paths.
+pub fn load_str(text: &str, origin: &Path) -> Result<Model, ScenarioError> {
+    let file = parse_str(text, origin)?;
+    validate::build(&file, origin)
+}
+
+/// Decode a scenario's text into the file types without validating it further.
+pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioError> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| syntax_error(origin, &e))?;
+    let Some(object) = value.as_object() else {
+        return Err(ScenarioError::Type {
+            path: origin.to_path_buf(),
+            line: 1,
+            column: 1,
+            field_path: String::new(),
+            message: "a scenario must be a JSON object `{ ... }`".to_string(),
+        });
+    };
+    match object.get("version") {
+        None => {
+            return Err(ScenarioError::Version { path: origin.to_path_buf(), found: None });
+        }
+        Some(v) if v.as_u64() == Some(FORMAT_VERSION) => {}
+        Some(v) => {
+            return Err(ScenarioError::Version {
+                path: origin.to_path_buf(),
+                found: Some(v.to_string()),
+            });
+        }
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize::<_, ScenarioFile>(&mut de).map_err(|e| {
+        let field_path = e.path().to_string();
+        let inner = e.inner();
+        ScenarioError::Type {
+            path: origin.to_path_buf(),
+            line: inner.line().max(1),
+            column: inner.column().max(1),
+            field_path: if field_path == "." { String::new() } else { field_path },
+            message: bare_message(inner),
+        }
+    })
+}
+
+fn syntax_error(origin: &Path, e: &serde_json::Error) -> ScenarioError {
+    ScenarioError::Syntax {
+        path: origin.to_path_buf(),
+        line: e.line().max(1),
+        column: e.column().max(1),
+        message: bare_message(e),
+    }
+}
+
+/// serde_json's message without its " at line L column C" suffix (we print `file:L:C:`).
+fn bare_message(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(i) if e.line() != 0 => text[..i].to_string(),
+        _ => text,
+    }
+}
+
+/// 1-based line and column just after `prefix`.
+fn line_column(prefix: &[u8]) -> (usize, usize) {
+    let line = 1 + prefix.iter().filter(|&&b| b == b'\n').count();
+    let last = prefix.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    (line, prefix.len() - last + 1)
+}

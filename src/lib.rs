@@ -10,5 +10,6 @@ pub mod dynamics;
 pub mod geometry;
 pub mod math;
 pub mod model;
+pub mod output;
 pub mod run;
 pub mod scenario;

@@ -1,1 +1,152 @@
-fn main() {}
+//! The `mixdem` command line: scenario file in, CSV and JSON out.
+//!
+//! Exit codes: 0 ok, 1 an output could not be written, 2 bad input (scenario, mesh, or a
+//! time step above the stability limit), 3 the run went unstable and was stopped.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand, ValueEnum};
+use mixdem::run::{self, BackendKind, RunError, RunOptions};
+use mixdem::scenario;
+
+#[derive(Parser)]
+#[command(name = "mixdem", version, about = "Soft-sphere DEM for granular mixing, on Rapier")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BackendArg {
+    /// Rapier broad phase, our contact geometry and laws.
+    Rapier,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario and write run.json, summary.csv and particles/ into the output folder.
+    Run {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Output folder [default: out/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Contact detection backend.
+        #[arg(long, value_enum, default_value = "rapier")]
+        backend: BackendArg,
+        /// Simulated time to run (s), replacing the scenario's run.duration_s.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Run a fixed dt_s above the stability limit anyway (the guard still stops a run
+        /// that blows up).
+        #[arg(long)]
+        allow_unstable: bool,
+    },
+    /// Check a scenario without running it.
+    Check {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+    },
+    /// Print the JSON Schema of scenario files (for editor completion).
+    Schema,
+}
+
+fn main() -> ExitCode {
+    match real_main() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn real_main() -> anyhow::Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Schema => {
+            println!("{}", serde_json::to_string_pretty(&scenario::json_schema())?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Check { scenario: path } => match scenario::load_path(&path) {
+            Ok(model) => {
+                println!(
+                    "{}: ok — {} grains, {} walls, {} materials",
+                    path.display(),
+                    model.grains.len(),
+                    model.walls.len(),
+                    model.materials.len()
+                );
+                Ok(ExitCode::SUCCESS)
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                Ok(ExitCode::from(2))
+            }
+        },
+        Command::Run { scenario: path, out, backend, duration, quiet, allow_unstable } => {
+            let model = match scenario::load_path(&path) {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            if let Some(d) = duration
+                && !(d.is_finite() && d > 0.0)
+            {
+                eprintln!("error: --duration {d} must be a positive number of seconds");
+                return Ok(ExitCode::from(2));
+            }
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+            let opts = RunOptions {
+                out_dir: out_dir.clone(),
+                backend: match backend {
+                    BackendArg::Rapier => BackendKind::Rapier,
+                },
+                duration_s: duration,
+                allow_unstable,
+                progress: !quiet,
+                scenario_path: Some(path.clone()),
+            };
+            match run::run(&model, &opts) {
+                Ok(report) => {
+                    if let Some(bad) = &report.instability {
+                        eprintln!(
+                            "error: run stopped at step {} (t = {:e} s): {}. Outputs so far are in {}",
+                            bad.step,
+                            bad.time_s,
+                            bad.cause,
+                            out_dir.display()
+                        );
+                        return Ok(ExitCode::from(3));
+                    }
+                    if !quiet {
+                        eprintln!(
+                            "{}: {} grains, {} steps of dt = {:e} s ({}), t = {:.4} s in {:.1} s; outputs in {}",
+                            model.name,
+                            model.grains.len(),
+                            report.steps,
+                            report.dt.dt_s,
+                            report.dt.how,
+                            report.time_s,
+                            report.wall_s,
+                            out_dir.display()
+                        );
+                    }
+                    Ok(ExitCode::SUCCESS)
+                }
+                Err(RunError::TimeStep(e)) => {
+                    eprintln!("error: {}: {e}", path.display());
+                    Ok(ExitCode::from(2))
+                }
+                Err(e) => Err(e).context("run failed"),
+            }
+        }
+    }
+}

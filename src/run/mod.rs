@@ -1,5 +1,9 @@
 //! Running a model: the simulation, the time-step choice, outputs and the stability guard.
 
+pub mod driver;
+pub mod guard;
 pub mod simulation;
+pub mod timestep;
 
+pub use driver::{run, BackendKind, RunError, RunOptions, RunReport};
 pub use simulation::Simulation;

@@ -1,9 +1,11 @@
 //! Grain creation for fill sources: simple cubic lattices, random sequential insertion,
 //! size distributions, species rules, and the cell grid used for every overlap check.
 
-use rustc_hash::FxHashMap;
-
 use crate::math::{Rng, Vec3};
+
+use super::grid::CellGrid;
+#[cfg(test)]
+use super::grid::first_overlap;
 
 /// Most grains a scenario may hold in total (memory and setup time stay reasonable).
 pub const MAX_GRAINS: usize = 10_000_000;
@@ -24,14 +26,21 @@ pub(crate) enum Region {
     /// Axis-aligned box, `min < max` on every axis.
     Cuboid { min: Vec3, max: Vec3 },
     /// Solid cylinder; `axis` is a unit vector.
-    Cylinder { base: Vec3, axis: Vec3, radius: f64, height: f64 },
+    Cylinder {
+        base: Vec3,
+        axis: Vec3,
+        radius: f64,
+        height: f64,
+    },
 }
 
 impl Region {
     fn volume(&self) -> f64 {
         match self {
             Region::Cuboid { min, max } => (*max - *min).element_product(),
-            Region::Cylinder { radius, height, .. } => std::f64::consts::PI * radius * radius * height,
+            Region::Cylinder { radius, height, .. } => {
+                std::f64::consts::PI * radius * radius * height
+            }
         }
     }
 }
@@ -44,7 +53,10 @@ pub(crate) enum SizeDist {
     /// Uniform by number in `[min, max]`.
     Uniform { min: f64, max: f64 },
     /// Diameters with number fractions summing to 1.
-    Discrete { diameters: Vec<f64>, number_fractions: Vec<f64> },
+    Discrete {
+        diameters: Vec<f64>,
+        number_fractions: Vec<f64>,
+    },
 }
 
 impl SizeDist {
@@ -53,7 +65,10 @@ impl SizeDist {
         match self {
             SizeDist::Mono(d) => *d,
             SizeDist::Uniform { max, .. } => *max,
-            SizeDist::Discrete { diameters, number_fractions } => diameters
+            SizeDist::Discrete {
+                diameters,
+                number_fractions,
+            } => diameters
                 .iter()
                 .zip(number_fractions)
                 .filter(|(_, f)| **f > 0.0)
@@ -67,7 +82,10 @@ impl SizeDist {
         match self {
             SizeDist::Mono(d) => vec![*d; n],
             SizeDist::Uniform { min, max } => (0..n).map(|_| rng.range(*min, *max)).collect(),
-            SizeDist::Discrete { diameters, number_fractions } => {
+            SizeDist::Discrete {
+                diameters,
+                number_fractions,
+            } => {
                 let labels = exact_labels(number_fractions, n, rng);
                 labels.into_iter().map(|k| diameters[k]).collect()
             }
@@ -77,8 +95,11 @@ impl SizeDist {
 
 /// Number fractions from mass fractions of spheres of equal density: f_i ∝ m_i / d_i³.
 pub(crate) fn mass_to_number_fractions(diameters: &[f64], mass_fractions: &[f64]) -> Vec<f64> {
-    let raw: Vec<f64> =
-        diameters.iter().zip(mass_fractions).map(|(d, m)| m / d.powi(3)).collect();
+    let raw: Vec<f64> = diameters
+        .iter()
+        .zip(mass_fractions)
+        .map(|(d, m)| m / d.powi(3))
+        .collect();
     let total: f64 = raw.iter().sum();
     if total > 0.0 && total.is_finite() {
         raw.iter().map(|f| f / total).collect()
@@ -98,8 +119,11 @@ pub(crate) fn exact_labels(fractions: &[f64], n: usize, rng: &mut Rng) -> Vec<us
     for &k in order.iter().cycle().take(missing) {
         counts[k] += 1;
     }
-    let mut labels: Vec<usize> =
-        counts.iter().enumerate().flat_map(|(k, &c)| std::iter::repeat_n(k, c)).collect();
+    let mut labels: Vec<usize> = counts
+        .iter()
+        .enumerate()
+        .flat_map(|(k, &c)| std::iter::repeat_n(k, c))
+        .collect();
     labels.truncate(n);
     shuffle(&mut labels, rng);
     labels
@@ -121,7 +145,12 @@ pub(crate) enum SpeciesRule {
     /// Species ids with fractions summing to 1 (exact counts, shuffled).
     Fractions(Vec<(u16, f64)>),
     /// By the centre coordinate along `axis`: `< at` → `below`, else `above`.
-    Split { axis: usize, at: f64, below: u16, above: u16 },
+    Split {
+        axis: usize,
+        at: f64,
+        below: u16,
+        above: u16,
+    },
 }
 
 /// The species of grains at `positions` under `rule`.
@@ -130,9 +159,17 @@ pub(crate) fn assign_species(rule: &SpeciesRule, positions: &[Vec3], rng: &mut R
         SpeciesRule::Fixed(s) => vec![*s; positions.len()],
         SpeciesRule::Fractions(list) => {
             let fractions: Vec<f64> = list.iter().map(|(_, f)| *f).collect();
-            exact_labels(&fractions, positions.len(), rng).into_iter().map(|k| list[k].0).collect()
+            exact_labels(&fractions, positions.len(), rng)
+                .into_iter()
+                .map(|k| list[k].0)
+                .collect()
         }
-        SpeciesRule::Split { axis, at, below, above } => positions
+        SpeciesRule::Split {
+            axis,
+            at,
+            below,
+            above,
+        } => positions
             .iter()
             .map(|p| if p[*axis] < *at { *below } else { *above })
             .collect(),
@@ -174,7 +211,9 @@ pub(crate) fn lattice(
 ) -> Result<Vec<Vec3>, FillError> {
     let points = match region {
         Region::Cuboid { min, max } => {
-            let n = (*max - *min).to_array().map(|l| points_along(l, margin, spacing));
+            let n = (*max - *min)
+                .to_array()
+                .map(|l| points_along(l, margin, spacing));
             n.iter().map(|&k| k as f64).product::<f64>()
         }
         Region::Cylinder { radius, height, .. } => {
@@ -188,19 +227,25 @@ pub(crate) fn lattice(
                     // Over 3·10^10 points per layer: far more than MAX_GRAINS.
                     f64::INFINITY
                 } else {
-                    let per_layer: u64 =
-                        (-half..=half).map(|j| 2 * row_half(rho, spacing, j) as u64 + 1).sum();
+                    let per_layer: u64 = (-half..=half)
+                        .map(|j| 2 * row_half(rho, spacing, j) as u64 + 1)
+                        .sum();
                     layers as f64 * per_layer as f64
                 }
             }
         }
     };
     if points < 1.0 {
-        return Err(FillError::NothingFits { diameter: 2.0 * margin });
+        return Err(FillError::NothingFits {
+            diameter: 2.0 * margin,
+        });
     }
     let wanted = match count {
         Some(c) if (c as f64) > points => {
-            return Err(FillError::TooFewPoints { found: points as u64, wanted: c });
+            return Err(FillError::TooFewPoints {
+                found: points as u64,
+                wanted: c,
+            });
         }
         Some(c) => c,
         None if points > MAX_GRAINS as f64 => return Err(FillError::TooManyPoints),
@@ -211,7 +256,9 @@ pub(crate) fn lattice(
     let mut out = Vec::with_capacity(wanted);
     match region {
         Region::Cuboid { min, max } => {
-            let n = (*max - *min).to_array().map(|l| points_along(l, margin, spacing));
+            let n = (*max - *min)
+                .to_array()
+                .map(|l| points_along(l, margin, spacing));
             let start = *min + Vec3::splat(margin);
             'outer: for k in 0..n[2] {
                 for j in 0..n[1] {
@@ -224,7 +271,12 @@ pub(crate) fn lattice(
                 }
             }
         }
-        Region::Cylinder { base, axis, radius, height } => {
+        Region::Cylinder {
+            base,
+            axis,
+            radius,
+            height,
+        } => {
             let (u, v) = axis.any_orthonormal_pair();
             let rho = radius - margin;
             let half = disc_half(rho, spacing);
@@ -309,9 +361,18 @@ fn sample_in(region: &Region, (u, v): (Vec3, Vec3), r: f64, rng: &mut Rng) -> Op
                 return None;
             }
             let hi = hi.max(lo);
-            Some(Vec3::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y), rng.range(lo.z, hi.z)))
+            Some(Vec3::new(
+                rng.range(lo.x, hi.x),
+                rng.range(lo.y, hi.y),
+                rng.range(lo.z, hi.z),
+            ))
         }
-        Region::Cylinder { base, axis, radius, height } => {
+        Region::Cylinder {
+            base,
+            axis,
+            radius,
+            height,
+        } => {
             let rho_max = radius - r;
             let free = height - 2.0 * r;
             if rho_max < -tol || free < -tol {
@@ -323,68 +384,6 @@ fn sample_in(region: &Region, (u, v): (Vec3, Vec3), r: f64, rng: &mut Rng) -> Op
             Some(*base + *axis * t + (u * theta.cos() + v * theta.sin()) * rho)
         }
     }
-}
-
-/// Uniform hash grid of cubic cells for sphere overlap queries. Correct for spheres whose
-/// diameters are all at most the cell size.
-pub(crate) struct CellGrid {
-    cell: f64,
-    cells: FxHashMap<[i64; 3], Vec<u32>>,
-}
-
-impl CellGrid {
-    /// An empty grid with cells of edge `cell` (m), the largest diameter to be stored.
-    pub(crate) fn new(cell: f64) -> Self {
-        let cell = if cell > 0.0 && cell.is_finite() { cell } else { 1.0 };
-        CellGrid { cell, cells: FxHashMap::default() }
-    }
-
-    fn key(&self, p: Vec3) -> [i64; 3] {
-        (p / self.cell).floor().to_array().map(|c| c as i64)
-    }
-
-    /// Store sphere `id` centred at `p`.
-    pub(crate) fn insert(&mut self, id: u32, p: Vec3) {
-        let key = self.key(p);
-        self.cells.entry(key).or_default().push(id);
-    }
-
-    /// The smallest stored id whose sphere overlaps the sphere (p, r), if any. Spheres are
-    /// looked up in `positions`/`radii` by id.
-    pub(crate) fn overlapping(&self, p: Vec3, r: f64, positions: &[Vec3], radii: &[f64]) -> Option<u32> {
-        let [x, y, z] = self.key(p);
-        let mut best: Option<u32> = None;
-        for dz in -1..=1i64 {
-            for dy in -1..=1i64 {
-                for dx in -1..=1i64 {
-                    let key = [x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)];
-                    let Some(ids) = self.cells.get(&key) else { continue };
-                    for &id in ids {
-                        let (q, s) = (positions[id as usize], radii[id as usize]);
-                        let reach = (r + s) * (1.0 - TOUCH_TOL);
-                        if p.distance_squared(q) < reach * reach && best.is_none_or(|b| id < b) {
-                            best = Some(id);
-                        }
-                    }
-                }
-            }
-        }
-        best
-    }
-}
-
-/// The first overlapping pair `(i, j)`, `i < j`: the smallest `j` that overlaps an earlier
-/// grain, with the smallest such `i`.
-pub(crate) fn first_overlap(positions: &[Vec3], radii: &[f64]) -> Option<(usize, usize)> {
-    let d_max = radii.iter().copied().fold(0.0, f64::max) * 2.0;
-    let mut grid = CellGrid::new(d_max);
-    for (j, (&p, &r)) in positions.iter().zip(radii).enumerate() {
-        if let Some(i) = grid.overlapping(p, r, positions, radii) {
-            return Some((i as usize, j));
-        }
-        grid.insert(j as u32, p);
-    }
-    None
 }
 
 #[cfg(test)]

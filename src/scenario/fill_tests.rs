@@ -3,7 +3,10 @@
 use super::*;
 
 fn cube(edge: f64) -> Region {
-    Region::Cuboid { min: Vec3::ZERO, max: Vec3::splat(edge) }
+    Region::Cuboid {
+        min: Vec3::ZERO,
+        max: Vec3::splat(edge),
+    }
 }
 
 #[test]
@@ -27,13 +30,21 @@ fn lattice_count_takes_bottom_layers_first() {
     assert!(p[0].x < p[1].x && p[0].y == p[1].y);
     assert_eq!(
         lattice(&cube(0.1), 0.0101, 0.005, Some(730)),
-        Err(FillError::TooFewPoints { found: 729, wanted: 730 })
+        Err(FillError::TooFewPoints {
+            found: 729,
+            wanted: 730
+        })
     );
 }
 
 #[test]
 fn lattice_in_cylinder_stays_inside() {
-    let region = Region::Cylinder { base: Vec3::ZERO, axis: Vec3::Z, radius: 0.05, height: 0.02 };
+    let region = Region::Cylinder {
+        base: Vec3::ZERO,
+        axis: Vec3::Z,
+        radius: 0.05,
+        height: 0.02,
+    };
     let p = lattice(&region, 0.01, 0.005, None).unwrap();
     // rho = 0.045: rows j = -4..4 with half widths 2,3,4,4,4,4,4,3,2 -> 69 per layer, 2 layers
     assert_eq!(p.len(), 138);
@@ -42,9 +53,17 @@ fn lattice_in_cylinder_stays_inside() {
         assert!(q.z >= 0.005 - 1e-12 && q.z <= 0.015 + 1e-12);
     }
     // a huge lattice with a count is generated lazily
-    let big = Region::Cylinder { base: Vec3::ZERO, axis: Vec3::X, radius: 1e4, height: 1e4 };
+    let big = Region::Cylinder {
+        base: Vec3::ZERO,
+        axis: Vec3::X,
+        radius: 1e4,
+        height: 1e4,
+    };
     assert_eq!(lattice(&big, 0.01, 0.005, Some(10)).unwrap().len(), 10);
-    assert_eq!(lattice(&big, 0.01, 0.005, None), Err(FillError::TooManyPoints));
+    assert_eq!(
+        lattice(&big, 0.01, 0.005, None),
+        Err(FillError::TooManyPoints)
+    );
 }
 
 #[test]
@@ -58,7 +77,10 @@ fn lattice_too_small_region() {
 #[test]
 fn random_insertion_has_no_overlaps_and_is_reproducible() {
     let region = cube(0.1);
-    let dist = SizeDist::Uniform { min: 0.004, max: 0.006 };
+    let dist = SizeDist::Uniform {
+        min: 0.004,
+        max: 0.006,
+    };
     let run = |seed| {
         let mut rng = Rng::new(seed);
         let mut d = dist.sample(2000, &mut rng);
@@ -102,7 +124,12 @@ fn random_insertion_reports_how_many_fit() {
 
 #[test]
 fn random_in_cylinder_is_inside() {
-    let region = Region::Cylinder { base: Vec3::new(1.0, 2.0, 3.0), axis: Vec3::Y, radius: 0.05, height: 0.1 };
+    let region = Region::Cylinder {
+        base: Vec3::new(1.0, 2.0, 3.0),
+        axis: Vec3::Y,
+        radius: 0.05,
+        height: 0.1,
+    };
     let d = vec![0.01; 300];
     let p = random(&region, &d, &mut Rng::new(9)).unwrap();
     for q in &p {
@@ -117,7 +144,10 @@ fn mass_fractions_become_number_fractions() {
     // equal masses of 1 mm and 2 mm grains: 8 times as many small grains
     let f = mass_to_number_fractions(&[0.001, 0.002], &[0.5, 0.5]);
     assert!((f[0] - 8.0 / 9.0).abs() < 1e-12 && (f[1] - 1.0 / 9.0).abs() < 1e-12);
-    let dist = SizeDist::Discrete { diameters: vec![0.001, 0.002], number_fractions: f };
+    let dist = SizeDist::Discrete {
+        diameters: vec![0.001, 0.002],
+        number_fractions: f,
+    };
     let d = dist.sample(900, &mut Rng::new(5));
     assert_eq!(d.iter().filter(|&&x| x == 0.001).count(), 800);
     assert_eq!(dist.max_diameter(), 0.002);
@@ -135,8 +165,15 @@ fn exact_labels_match_fractions() {
 
 #[test]
 fn species_split_and_fractions() {
-    let positions: Vec<Vec3> = (0..10).map(|i| Vec3::new(i as f64 - 4.5, 0.0, 0.0)).collect();
-    let split = SpeciesRule::Split { axis: 0, at: 0.0, below: 0, above: 1 };
+    let positions: Vec<Vec3> = (0..10)
+        .map(|i| Vec3::new(i as f64 - 4.5, 0.0, 0.0))
+        .collect();
+    let split = SpeciesRule::Split {
+        axis: 0,
+        at: 0.0,
+        below: 0,
+        above: 1,
+    };
     let s = assign_species(&split, &positions, &mut Rng::new(1));
     assert_eq!(s, vec![0, 0, 0, 0, 0, 1, 1, 1, 1, 1]);
     let at_plane = assign_species(&split, &[Vec3::ZERO], &mut Rng::new(1));
@@ -149,7 +186,12 @@ fn species_split_and_fractions() {
 
 #[test]
 fn first_overlap_finds_pair() {
-    let p = vec![Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.01), Vec3::new(0.011, 0.0, 0.0)];
+    let p = vec![
+        Vec3::ZERO,
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.01),
+        Vec3::new(0.011, 0.0, 0.0),
+    ];
     let r = vec![0.005; 4];
     // grain 2 touches grain 0 exactly; grain 3 is clear of everything
     assert_eq!(first_overlap(&p, &r), None);

@@ -2,42 +2,16 @@
 //! (through `fill`), and the final overlap checks between grains and against walls.
 
 use crate::math::{Rng, Vec3};
-use crate::model::{GrainSet, Material, Wall, WallShape};
+use crate::model::{GrainSet, Material, Wall};
 
-use super::file::{
-    Arrangement, FractionBasis, GrainSourceSpec, RegionSpec, ScenarioFile, SizeSpec,
-    SpeciesChoice, SpeciesRuleSpec,
-};
-use super::fill::{self, FillError, Region, SizeDist, SpeciesRule, MAX_GRAINS, TOUCH_TOL};
-use super::validate::{num, vec, Ctx};
 use super::ScenarioError;
+use super::file::{Arrangement, GrainSourceSpec, RegionSpec, ScenarioFile, SpeciesChoice};
+use super::fill::{self, FillError, MAX_GRAINS, TOUCH_TOL};
+use super::grain_rules;
+use super::overlaps::{self, Origin};
+use super::validate::{Ctx, num};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
-
-/// Tolerance on fractions summing to 1.
-const FRACTION_TOL: f64 = 1e-9;
-
-/// Where a grain came from, for messages.
-#[derive(Clone, Copy)]
-struct Origin {
-    source: usize,
-    index: usize,
-    explicit: bool,
-}
-
-impl Origin {
-    fn field(self) -> String {
-        if self.explicit {
-            format!("grains[{}].explicit[{}]", self.source, self.index)
-        } else {
-            format!("grains[{}].fill", self.source)
-        }
-    }
-
-    fn describe(self) -> String {
-        if self.explicit { self.field() } else { format!("grain {} of {}", self.index, self.field()) }
-    }
-}
 
 /// Check every source, create all grains, and check they overlap neither each other nor
 /// plane and cylinder walls.
@@ -53,56 +27,72 @@ pub(crate) fn build(
     let mut origins: Vec<Origin> = Vec::new();
     for (s, src) in file.grains.iter().enumerate() {
         let base = format!("grains[{s}]");
-        let material = cx.lookup(&format!("{base}.material"), &src.material, &material_names, "material")?;
+        let material = cx.lookup(
+            &format!("{base}.material"),
+            &src.material,
+            &material_names,
+            "material",
+        )?;
         let first = set.len();
         match (&src.fill, &src.explicit) {
             (Some(_), Some(_)) => {
-                return Err(cx.invalid(base, "has both \"fill\" and \"explicit\"", "split it into two sources"));
+                return Err(cx.invalid(
+                    base,
+                    "has both \"fill\" and \"explicit\"",
+                    "split it into two sources",
+                ));
             }
             (None, None) => {
-                return Err(cx.invalid(base, "has neither \"fill\" nor \"explicit\"", "add one of them"));
+                return Err(cx.invalid(
+                    base,
+                    "has neither \"fill\" nor \"explicit\"",
+                    "add one of them",
+                ));
             }
             (Some(region), None) => {
-                let seed = file.run.seed.wrapping_add((s as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-                let made = fill_source(cx, &base, src, region, species, set.len(), &mut Rng::new(seed))?;
+                let seed = file
+                    .run
+                    .seed
+                    .wrapping_add((s as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                let made = fill_source(
+                    cx,
+                    &base,
+                    src,
+                    region,
+                    species,
+                    set.len(),
+                    &mut Rng::new(seed),
+                )?;
                 for (k, (p, d, sp)) in made.into_iter().enumerate() {
                     set.push(0.5 * d, material, sp, p, vec3(src.velocity_m_s));
                     set.angular_velocity[first + k] = vec3(src.angular_velocity_rad_s);
                     set.rotation_locked[first + k] = src.rotation_locked.unwrap_or(false);
-                    origins.push(Origin { source: s, index: k, explicit: false });
+                    origins.push(Origin {
+                        source: s,
+                        index: k,
+                        explicit: false,
+                    });
                 }
             }
             (None, Some(list)) => {
                 explicit_source(cx, &base, src, list, material, species, &mut set)?;
-                origins.extend((0..list.len()).map(|index| Origin { source: s, index, explicit: true }));
+                origins.extend((0..list.len()).map(|index| Origin {
+                    source: s,
+                    index,
+                    explicit: true,
+                }));
             }
         }
     }
     if set.is_empty() {
-        return Err(cx.invalid("grains", "holds no grain", "add a source with \"fill\" or \"explicit\" grains"));
-    }
-    if let Some((i, j)) = fill::first_overlap(&set.position, &set.radius) {
-        let (a, b) = (origins[i], origins[j]);
-        let fix = if a.source == b.source {
-            "move the grains apart or make them smaller"
-        } else {
-            "keep the sources apart (grains may touch but not overlap)"
-        };
         return Err(cx.invalid(
-            b.field(),
-            format!(
-                "{} at {} overlaps {} at {}: their centres are {} m apart, less than the sum of their radii {} m",
-                if b.explicit { "the grain".to_string() } else { format!("grain {}", b.index) },
-                vec(set.position[j].to_array()),
-                a.describe(),
-                vec(set.position[i].to_array()),
-                num(set.position[i].distance(set.position[j])),
-                num(set.radius[i] + set.radius[j]),
-            ),
-            fix,
+            "grains",
+            "holds no grain",
+            "add a source with \"fill\" or \"explicit\" grains",
         ));
     }
-    check_walls(cx, &set, &origins, walls)?;
+    overlaps::check_grains(cx, &set, &origins)?;
+    overlaps::check_walls(cx, &set, &origins, walls)?;
     Ok(set)
 }
 
@@ -134,11 +124,17 @@ fn explicit_source(
         }
     }
     if list.is_empty() {
-        return Err(cx.invalid(format!("{base}.explicit"), "is empty", "add grains, or remove the source"));
+        return Err(cx.invalid(
+            format!("{base}.explicit"),
+            "is empty",
+            "add grains, or remove the source",
+        ));
     }
     let default_species = match &src.species {
         None => 0,
-        Some(SpeciesChoice::Name(n)) => cx.lookup(&format!("{base}.species"), n, species, "species")?,
+        Some(SpeciesChoice::Name(n)) => {
+            cx.lookup(&format!("{base}.species"), n, species, "species")?
+        }
         Some(SpeciesChoice::Rule(_)) => {
             return Err(cx.invalid(
                 format!("{base}.species"),
@@ -148,7 +144,11 @@ fn explicit_source(
         }
     };
     if set.len() + list.len() > MAX_GRAINS {
-        return Err(cx.invalid(format!("{base}.explicit"), format!("brings the scenario above {MAX_GRAINS} grains"), "use fewer grains"));
+        return Err(cx.invalid(
+            format!("{base}.explicit"),
+            format!("brings the scenario above {MAX_GRAINS} grains"),
+            "use fewer grains",
+        ));
     }
     for (k, g) in list.iter().enumerate() {
         let field = format!("{base}.explicit[{k}]");
@@ -158,7 +158,13 @@ fn explicit_source(
             None => default_species,
         };
         let velocity = g.velocity_m_s.or(src.velocity_m_s);
-        set.push(0.5 * d, material, sp, Vec3::from_array(g.position_m), vec3(velocity));
+        set.push(
+            0.5 * d,
+            material,
+            sp,
+            Vec3::from_array(g.position_m),
+            vec3(velocity),
+        );
         if let Some(w) = set.angular_velocity.last_mut() {
             *w = vec3(g.angular_velocity_rad_s.or(src.angular_velocity_rad_s));
         }
@@ -179,7 +185,7 @@ fn fill_source(
     already: usize,
     rng: &mut Rng,
 ) -> Result<Vec<(Vec3, f64, u16)>> {
-    let region = region_of(cx, &format!("{base}.fill"), region)?;
+    let region = grain_rules::region_of(cx, &format!("{base}.fill"), region)?;
     let Some(size) = &src.size else {
         return Err(cx.invalid(
             format!("{base}.size"),
@@ -187,12 +193,27 @@ fn fill_source(
             "add e.g. \"size\": {\"mono\": {\"diameter_m\": 0.01}}",
         ));
     };
-    let size = size_of(cx, &format!("{base}.size"), size)?;
-    let rule = species_rule(cx, &format!("{base}.species"), src.species.as_ref(), species)?;
+    let size = grain_rules::size_of(cx, &format!("{base}.size"), size)?;
+    let rule = grain_rules::species_rule(
+        cx,
+        &format!("{base}.species"),
+        src.species.as_ref(),
+        species,
+    )?;
     let count = match src.count {
-        Some(0) => return Err(cx.invalid(format!("{base}.count"), "= 0 is out of range: a fill must create at least 1 grain", "use a count of 1 or more, or remove the source")),
+        Some(0) => {
+            return Err(cx.invalid(
+                format!("{base}.count"),
+                "= 0 is out of range: a fill must create at least 1 grain",
+                "use a count of 1 or more, or remove the source",
+            ));
+        }
         Some(c) if c as u128 + already as u128 > MAX_GRAINS as u128 => {
-            return Err(cx.invalid(format!("{base}.count"), format!("= {c} brings the scenario above {MAX_GRAINS} grains"), "lower count"));
+            return Err(cx.invalid(
+                format!("{base}.count"),
+                format!("= {c} brings the scenario above {MAX_GRAINS} grains"),
+                "lower count",
+            ));
         }
         c => c.map(|c| c as usize),
     };
@@ -230,25 +251,44 @@ fn fill_source(
         }
         Arrangement::Random => {
             if src.spacing_m.is_some() {
-                return Err(cx.invalid(format!("{base}.spacing_m"), "only applies to the lattice arrangement", "remove it, or use \"arrangement\": \"lattice\""));
+                return Err(cx.invalid(
+                    format!("{base}.spacing_m"),
+                    "only applies to the lattice arrangement",
+                    "remove it, or use \"arrangement\": \"lattice\"",
+                ));
             }
             let Some(n) = count else {
-                return Err(cx.invalid(format!("{base}.count"), "is missing: a random fill needs the number of grains", "add e.g. \"count\": 1000"));
+                return Err(cx.invalid(
+                    format!("{base}.count"),
+                    "is missing: a random fill needs the number of grains",
+                    "add e.g. \"count\": 1000",
+                ));
             };
             let mut diameters = size.sample(n, rng);
             diameters.sort_by(|a, b| b.total_cmp(a));
-            (fill::random(&region, &diameters, rng).map_err(fill_err)?, diameters)
+            (
+                fill::random(&region, &diameters, rng).map_err(fill_err)?,
+                diameters,
+            )
         }
     };
     let species = fill::assign_species(&rule, &positions, rng);
-    Ok(positions.into_iter().zip(diameters).zip(species).map(|((p, d), s)| (p, d, s)).collect())
+    Ok(positions
+        .into_iter()
+        .zip(diameters)
+        .zip(species)
+        .map(|((p, d), s)| (p, d, s))
+        .collect())
 }
 
 fn fill_error(cx: &Ctx, base: &str, e: FillError) -> ScenarioError {
     let field = format!("{base}.fill");
     let (problem, fix) = match e {
         FillError::NothingFits { diameter } => (
-            format!("is too small for even one grain of diameter {} m", num(diameter)),
+            format!(
+                "is too small for even one grain of diameter {} m",
+                num(diameter)
+            ),
             "enlarge the region or use smaller grains".to_string(),
         ),
         FillError::TooManyPoints => (
@@ -260,10 +300,17 @@ fn fill_error(cx: &Ctx, base: &str, e: FillError) -> ScenarioError {
             "enlarge the region or lower count".to_string(),
         ),
         FillError::TooDense { fraction, wanted } => (
-            format!(
-                "cannot hold {wanted} grains: they would fill {:.0}% of its volume, more than random insertion can reach (about 35%)",
-                100.0 * fraction
-            ),
+            if fraction >= 1.0 {
+                format!(
+                    "cannot hold {wanted} grains: their volume is {} times its volume",
+                    num(fraction)
+                )
+            } else {
+                format!(
+                    "cannot hold {wanted} grains: they would fill {:.0}% of its volume, more than random insertion can reach (about 35%)",
+                    100.0 * fraction
+                )
+            },
             "enlarge the region, lower count or use the lattice".to_string(),
         ),
         FillError::CouldPlaceOnly { placed, wanted } => (
@@ -272,140 +319,4 @@ fn fill_error(cx: &Ctx, base: &str, e: FillError) -> ScenarioError {
         ),
     };
     cx.invalid(field, problem, fix)
-}
-
-fn region_of(cx: &Ctx, field: &str, r: &RegionSpec) -> Result<Region> {
-    match r {
-        RegionSpec::Cuboid(b) => {
-            let (min, max) = (Vec3::from_array(b.min_m), Vec3::from_array(b.max_m));
-            if !(max - min).cmpgt(Vec3::ZERO).all() {
-                return Err(cx.invalid(
-                    format!("{field}.box.max_m"),
-                    format!("= {} is not above min_m = {} on every axis", vec(b.max_m), vec(b.min_m)),
-                    "make every component of max_m larger than the same component of min_m",
-                ));
-            }
-            Ok(Region::Cuboid { min, max })
-        }
-        RegionSpec::Cylinder(c) => Ok(Region::Cylinder {
-            base: Vec3::from_array(c.base_m),
-            axis: cx.direction(&format!("{field}.cylinder.axis"), c.axis)?,
-            radius: cx.positive(&format!("{field}.cylinder.radius_m"), c.radius_m, "the radius")?,
-            height: cx.positive(&format!("{field}.cylinder.height_m"), c.height_m, "the height")?,
-        }),
-    }
-}
-
-fn size_of(cx: &Ctx, field: &str, s: &SizeSpec) -> Result<SizeDist> {
-    match s {
-        SizeSpec::Mono { diameter_m } => Ok(SizeDist::Mono(cx.positive(&format!("{field}.mono.diameter_m"), *diameter_m, "the diameter")?)),
-        SizeSpec::Uniform { min_m, max_m } => {
-            let min = cx.positive(&format!("{field}.uniform.min_m"), *min_m, "the smallest diameter")?;
-            let max = cx.positive(&format!("{field}.uniform.max_m"), *max_m, "the largest diameter")?;
-            if max < min {
-                return Err(cx.invalid(format!("{field}.uniform.max_m"), format!("= {} is below min_m = {}", num(max), num(min)), "swap min_m and max_m"));
-            }
-            Ok(SizeDist::Uniform { min, max })
-        }
-        SizeSpec::Discrete { diameters_m, fractions, by } => {
-            let f = format!("{field}.discrete");
-            if diameters_m.is_empty() {
-                return Err(cx.invalid(format!("{f}.diameters_m"), "is empty", "list at least one diameter"));
-            }
-            if diameters_m.len() != fractions.len() {
-                return Err(cx.invalid(
-                    format!("{f}.fractions"),
-                    format!("has {} entries but diameters_m has {}", fractions.len(), diameters_m.len()),
-                    "give one fraction per diameter",
-                ));
-            }
-            for (k, d) in diameters_m.iter().enumerate() {
-                cx.positive(&format!("{f}.diameters_m[{k}]"), *d, "a diameter")?;
-            }
-            check_fractions(cx, &format!("{f}.fractions"), fractions, |k| format!("{f}.fractions[{k}]"))?;
-            let number_fractions = match by {
-                FractionBasis::Number => fractions.clone(),
-                FractionBasis::Mass => fill::mass_to_number_fractions(diameters_m, fractions),
-            };
-            Ok(SizeDist::Discrete { diameters: diameters_m.clone(), number_fractions })
-        }
-    }
-}
-
-/// Fractions are ≥ 0 and sum to 1 within [`FRACTION_TOL`].
-fn check_fractions(cx: &Ctx, field: &str, fractions: &[f64], entry: impl Fn(usize) -> String) -> Result<()> {
-    for (k, v) in fractions.iter().enumerate() {
-        cx.non_negative(&entry(k), *v, "a fraction")?;
-    }
-    let sum: f64 = fractions.iter().sum();
-    if (sum - 1.0).abs() > FRACTION_TOL {
-        return Err(cx.invalid(field, format!("sum to {}, not 1", num(sum)), "make the fractions add up to exactly 1"));
-    }
-    Ok(())
-}
-
-fn species_rule(cx: &Ctx, field: &str, choice: Option<&SpeciesChoice>, species: &[&str]) -> Result<SpeciesRule> {
-    Ok(match choice {
-        None => SpeciesRule::Fixed(0),
-        Some(SpeciesChoice::Name(n)) => SpeciesRule::Fixed(cx.lookup(field, n, species, "species")?),
-        Some(SpeciesChoice::Rule(SpeciesRuleSpec::Fractions(map))) => {
-            let f = format!("{field}.fractions");
-            if map.is_empty() {
-                return Err(cx.invalid(f, "is empty", "give each species its fraction, e.g. {\"A\": 0.5, \"B\": 0.5}"));
-            }
-            let mut list = Vec::with_capacity(map.len());
-            for (name, v) in map {
-                list.push((cx.lookup(&format!("{f}.{name}"), name, species, "species")?, *v));
-            }
-            let values: Vec<f64> = list.iter().map(|(_, v)| *v).collect();
-            let names: Vec<&String> = map.keys().collect();
-            check_fractions(cx, &f, &values, |k| format!("{f}.{}", names[k]))?;
-            SpeciesRule::Fractions(list)
-        }
-        Some(SpeciesChoice::Rule(SpeciesRuleSpec::Split(s))) => SpeciesRule::Split {
-            axis: s.axis.index(),
-            at: s.at_m,
-            below: cx.lookup(&format!("{field}.split.below"), &s.below, species, "species")?,
-            above: cx.lookup(&format!("{field}.split.above"), &s.above, species, "species")?,
-        },
-    })
-}
-
-/// Grains must not start overlapping (or behind) plane and cylinder walls. Mesh walls are
-/// not checked.
-fn check_walls(cx: &Ctx, set: &GrainSet, origins: &[Origin], walls: &[Wall]) -> Result<()> {
-    for w in walls {
-        for (g, (&p, &r)) in set.position.iter().zip(&set.radius).enumerate() {
-            let slack = TOUCH_TOL * r;
-            let bad = match &w.shape {
-                WallShape::Plane { point, normal } => {
-                    let gap = (p - *point).dot(*normal);
-                    (gap < r - slack).then(|| format!("its centre is {} m from the plane, less than its radius {} m", num(gap), num(r)))
-                }
-                WallShape::Cylinder { base, axis, radius_m, height_m, bottom, orifice_radius_m } => {
-                    let rel = p - *base;
-                    let t = rel.dot(*axis);
-                    let rho = (rel - *axis * t).length();
-                    if (0.0..=*height_m).contains(&t) && rho > radius_m - r + slack {
-                        Some(format!("its centre is {} m from the axis: more than radius_m minus its radius", num(rho)))
-                    } else if *bottom && t.abs() < r - slack && rho < *radius_m && rho >= *orifice_radius_m {
-                        Some(format!("its centre is {} m from the bottom, less than its radius {} m", num(t), num(r)))
-                    } else {
-                        None
-                    }
-                }
-                WallShape::Mesh { .. } => None,
-            };
-            if let Some(why) = bad {
-                let o = origins[g];
-                let who = if o.explicit { "the grain".to_string() } else { format!("grain {}", o.index) };
-                return Err(cx.invalid(
-                    o.field(),
-                    format!("{who} at {} overlaps or lies outside wall \"{}\": {why}", vec(p.to_array()), w.name),
-                    "move the grains (or the fill region) inside the walls, at least one radius away",
-                ));
-            }
-        }
-    }
-    Ok(())
 }

@@ -66,15 +66,12 @@ pub enum ScenarioError {
         fix: String,
     },
     /// A mesh wall's file could not be loaded.
-    #[error(
-        "{}: {field_path}: {source} (mesh paths in a scenario are relative to the scenario \
-         file's folder)",
-        path.display()
-    )]
+    #[error("{}: {field_path}: {source}", path.display())]
     Mesh {
         /// The scenario file.
         path: PathBuf,
-        /// Field path of the mesh file, e.g. `walls[2].mesh.file`.
+        /// Field path of the mesh file, e.g. `walls[2].mesh.file` (the message shows the
+        /// file's path resolved against the scenario's folder).
         field_path: String,
         /// The mesh loader's error (it names the mesh file).
         #[source]
@@ -91,7 +88,11 @@ pub enum ScenarioError {
 }
 
 fn shown_path(field_path: &str) -> &str {
-    if field_path.is_empty() { "top level" } else { field_path }
+    if field_path.is_empty() {
+        "top level"
+    } else {
+        field_path
+    }
 }
 
 fn joiner(problem: &str) -> &'static str {
@@ -173,7 +174,7 @@ pub fn load_str(text: &str, origin: &Path) -> Result<Model, ScenarioError> {
 /// Decode a scenario's text into the file types without validating it further.
 pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioError> {
     let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| syntax_error(origin, &e))?;
+        serde_json::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
     let Some(object) = value.as_object() else {
         return Err(ScenarioError::Type {
             path: origin.to_path_buf(),
@@ -185,7 +186,10 @@ pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioErro
     };
     match object.get("version") {
         None => {
-            return Err(ScenarioError::Version { path: origin.to_path_buf(), found: None });
+            return Err(ScenarioError::Version {
+                path: origin.to_path_buf(),
+                found: None,
+            });
         }
         Some(v) if v.as_u64() == Some(FORMAT_VERSION) => {}
         Some(v) => {
@@ -203,18 +207,55 @@ pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioErro
             path: origin.to_path_buf(),
             line: inner.line().max(1),
             column: inner.column().max(1),
-            field_path: if field_path == "." { String::new() } else { field_path },
+            field_path: if field_path == "." {
+                String::new()
+            } else {
+                field_path
+            },
             message: bare_message(inner),
         }
     })
 }
 
-fn syntax_error(origin: &Path, e: &serde_json::Error) -> ScenarioError {
+fn syntax_error(origin: &Path, text: &str, e: &serde_json::Error) -> ScenarioError {
+    let (line, column) = (e.line().max(1), e.column().max(1));
+    let mut message = bare_message(e);
+    if let Some(hint) = syntax_hint(text, line, column, &message) {
+        message.push_str("; ");
+        message.push_str(hint);
+    }
     ScenarioError::Syntax {
         path: origin.to_path_buf(),
-        line: e.line().max(1),
-        column: e.column().max(1),
-        message: bare_message(e),
+        line,
+        column,
+        message,
+    }
+}
+
+/// A hint for the usual reasons a hand-written JSON file does not parse.
+fn syntax_hint(text: &str, line: usize, column: usize, message: &str) -> Option<&'static str> {
+    let at = text
+        .split('\n')
+        .nth(line - 1)
+        .and_then(|l| l.as_bytes().get(column.saturating_sub(1)..))
+        .unwrap_or_default();
+    if at.starts_with(b"/") {
+        Some("JSON does not allow comments")
+    } else if at.starts_with(b"'") {
+        Some("JSON strings and keys use double quotes")
+    } else if [&b"NaN"[..], b"Infinity", b"-Infinity", b"inf"]
+        .iter()
+        .any(|w| at.starts_with(w))
+    {
+        Some("JSON has no NaN or Infinity; use a finite number")
+    } else if message.starts_with("trailing comma") {
+        Some("remove the comma after the last item")
+    } else if message.starts_with("control character") {
+        Some("is a closing quote missing?")
+    } else if message.starts_with("number out of range") {
+        Some("numbers must be finite f64 values (below about 1.8e308 in magnitude)")
+    } else {
+        None
     }
 }
 
@@ -230,6 +271,9 @@ fn bare_message(e: &serde_json::Error) -> String {
 /// 1-based line and column just after `prefix`.
 fn line_column(prefix: &[u8]) -> (usize, usize) {
     let line = 1 + prefix.iter().filter(|&&b| b == b'\n').count();
-    let last = prefix.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let last = prefix
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
     (line, prefix.len() - last + 1)
 }

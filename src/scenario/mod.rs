@@ -11,9 +11,17 @@
 
 pub mod file;
 mod file_choice;
+mod file_grains;
+mod file_laws;
+mod file_walls;
 mod fill;
+mod grain_rules;
 mod grains;
+mod grid;
+mod laws;
 mod load;
+mod overlaps;
+mod run_control;
 mod validate;
 mod walls;
 

@@ -3,18 +3,11 @@
 
 use std::path::Path;
 
-use crate::dynamics::timestep::DEFAULT_SAFETY;
 use crate::math::Vec3;
-use crate::model::{
-    ContactLaws, FrictionMode, GrainSet, Material, Model, NormalLawKind, PairCoefficients,
-    RollingLawKind, RunControl, Species, TangentialLawKind, TimeStepChoice, Wall, WallShape,
-};
+use crate::model::{Material, Model, PairCoefficients, Species};
 
-use super::file::{
-    ContactSpec, DtChoice, FrictionSpec, MaterialSpec, NormalLawSpec, PairSpec, RollingLawSpec,
-    RunSpec, ScenarioFile, TangentialLawSpec, Vec3Spec,
-};
-use super::{grains, walls, ScenarioError};
+use super::file::{MaterialSpec, PairSpec, ScenarioFile, Vec3Spec};
+use super::{ScenarioError, grains, laws, run_control, walls};
 
 /// Where errors point: the scenario file, plus helpers that build [`ScenarioError::Invalid`].
 pub(crate) struct Ctx<'a> {
@@ -26,7 +19,12 @@ type Result<T> = std::result::Result<T, ScenarioError>;
 
 impl Ctx<'_> {
     /// An [`ScenarioError::Invalid`] about `field`.
-    pub fn invalid(&self, field: impl Into<String>, problem: impl Into<String>, fix: impl Into<String>) -> ScenarioError {
+    pub fn invalid(
+        &self,
+        field: impl Into<String>,
+        problem: impl Into<String>,
+        fix: impl Into<String>,
+    ) -> ScenarioError {
         ScenarioError::Invalid {
             path: self.path.to_path_buf(),
             field_path: field.into(),
@@ -40,7 +38,11 @@ impl Ctx<'_> {
         if v > 0.0 && v.is_finite() {
             Ok(v)
         } else {
-            Err(self.invalid(field, format!("= {} is out of range: {what} must be > 0", num(v)), "use a positive value"))
+            Err(self.invalid(
+                field,
+                format!("= {} is out of range: {what} must be > 0", num(v)),
+                "use a positive value",
+            ))
         }
     }
 
@@ -49,7 +51,11 @@ impl Ctx<'_> {
         if v >= 0.0 && v.is_finite() {
             Ok(v)
         } else {
-            Err(self.invalid(field, format!("= {} is out of range: {what} must be ≥ 0", num(v)), "use zero or a positive value"))
+            Err(self.invalid(
+                field,
+                format!("= {} is out of range: {what} must be ≥ 0", num(v)),
+                "use zero or a positive value",
+            ))
         }
     }
 
@@ -60,7 +66,11 @@ impl Ctx<'_> {
         if len > 0.0 && len.is_finite() {
             Ok(d / len)
         } else {
-            Err(self.invalid(field, format!("= {} is not a direction: its length is 0", vec(v)), "give a non-zero vector (it is normalised), e.g. [0, 0, 1]"))
+            Err(self.invalid(
+                field,
+                format!("= {} is not a direction: its length is 0", vec(v)),
+                "give a non-zero vector (it is normalised), e.g. [0, 0, 1]",
+            ))
         }
     }
 
@@ -68,14 +78,22 @@ impl Ctx<'_> {
     pub fn lookup(&self, field: &str, name: &str, known: &[&str], what: &str) -> Result<u16> {
         match known.iter().position(|k| *k == name) {
             Some(i) => Ok(i as u16),
-            None => Err(self.invalid(field, format!("= \"{name}\" is not a known {what}"), format!("use one of {}", quoted_list(known)))),
+            None => Err(self.invalid(
+                field,
+                format!("= \"{name}\" is not a known {what}"),
+                format!("use one of {}", quoted_list(known)),
+            )),
         }
     }
 }
 
 /// A number as a user would write it (`0.6`, `1e-5`, `2e11`).
 pub(crate) fn num(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
+    if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// A vector as written in the file (`[0, 0, 1]`).
@@ -85,21 +103,38 @@ pub(crate) fn vec(v: Vec3Spec) -> String {
 
 /// `"a", "b", "c"`.
 pub(crate) fn quoted_list(names: &[&str]) -> String {
-    names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")
+    names
+        .iter()
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Error unless every name is non-empty and unique; `field(i)` names entry i.
-pub(crate) fn unique_names(cx: &Ctx, names: &[&str], field: impl Fn(usize) -> String, what: &str) -> Result<()> {
+pub(crate) fn unique_names(
+    cx: &Ctx,
+    names: &[&str],
+    field: impl Fn(usize) -> String,
+    what: &str,
+) -> Result<()> {
     for (i, name) in names.iter().enumerate() {
         if name.trim().is_empty() {
             return Err(cx.invalid(field(i), "is empty", format!("give the {what} a name")));
         }
         if let Some(j) = names[..i].iter().position(|n| n == name) {
-            return Err(cx.invalid(field(i), format!("= \"{name}\" is already the name of {}", field(j)), format!("give each {what} a unique name")));
+            return Err(cx.invalid(
+                field(i),
+                format!("= \"{name}\" is already the name of {}", field(j)),
+                format!("give each {what} a unique name"),
+            ));
         }
     }
     if names.len() > u16::MAX as usize {
-        return Err(cx.invalid(field(u16::MAX as usize), format!("is one {what} too many"), format!("use at most {} of them", u16::MAX)));
+        return Err(cx.invalid(
+            field(u16::MAX as usize),
+            format!("is one {what} too many"),
+            format!("use at most {} of them", u16::MAX),
+        ));
     }
     Ok(())
 }
@@ -109,25 +144,51 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
     let cx = Ctx { path: origin };
     let name = match &file.name {
         Some(n) if n.trim().is_empty() => {
-            return Err(cx.invalid("name", "is empty", "give a name or leave the field out to use the file name"));
+            return Err(cx.invalid(
+                "name",
+                "is empty",
+                "give a name or leave the field out to use the file name",
+            ));
         }
         Some(n) => n.clone(),
-        None => origin.file_stem().map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned()),
+        None => origin.file_stem().map_or_else(
+            || "scenario".to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        ),
     };
     let gravity = Vec3::from_array(file.gravity_m_s2);
     let materials = materials(&cx, &file.materials)?;
     let pairs = pairs(&cx, &materials, &file.pairs)?;
-    let laws = laws(&cx, &file.contact)?;
+    let laws = laws::laws(&cx, &file.contact)?;
     let names: Vec<&str> = file.species.iter().map(String::as_str).collect();
     if names.is_empty() {
-        return Err(cx.invalid("species", "is empty", "list at least one species name, or leave the field out"));
+        return Err(cx.invalid(
+            "species",
+            "is empty",
+            "list at least one species name, or leave the field out",
+        ));
     }
     unique_names(&cx, &names, |i| format!("species[{i}]"), "species")?;
-    let species = names.iter().map(|n| Species { name: n.to_string() }).collect();
+    let species = names
+        .iter()
+        .map(|n| Species {
+            name: n.to_string(),
+        })
+        .collect();
     let walls = walls::build(&cx, &file.walls, &materials)?;
     let grains = grains::build(&cx, file, &materials, &names, &walls)?;
-    let control = run_control(&cx, &file.run, gravity, &grains, &walls)?;
-    Ok(Model { name, gravity, materials, pairs, laws, species, grains, walls, control })
+    let control = run_control::run_control(&cx, &file.run, gravity, &grains, &walls)?;
+    Ok(Model {
+        name,
+        gravity,
+        materials,
+        pairs,
+        laws,
+        species,
+        grains,
+        walls,
+        control,
+    })
 }
 
 fn materials(cx: &Ctx, specs: &[MaterialSpec]) -> Result<Vec<Material>> {
@@ -141,12 +202,30 @@ fn materials(cx: &Ctx, specs: &[MaterialSpec]) -> Result<Vec<Material>> {
         let f = |name: &str| format!("materials[{i}].{name}");
         cx.positive(&f("young_pa"), m.young_pa, "Young's modulus")?;
         if !(0.0..0.5).contains(&m.poisson) {
-            let fix = if m.poisson >= 0.5 { "use a value below 0.5 (0.5 would be incompressible)" } else { "use a value in [0, 0.5), e.g. 0.3" };
-            return Err(cx.invalid(f("poisson"), format!("= {} is out of range: Poisson's ratio must be in [0, 0.5)", num(m.poisson)), fix));
+            let fix = if m.poisson >= 0.5 {
+                "use a value below 0.5 (0.5 would be incompressible)"
+            } else {
+                "use a value in [0, 0.5), e.g. 0.3"
+            };
+            return Err(cx.invalid(
+                f("poisson"),
+                format!(
+                    "= {} is out of range: Poisson's ratio must be in [0, 0.5)",
+                    num(m.poisson)
+                ),
+                fix,
+            ));
         }
         cx.positive(&f("density_kg_m3"), m.density_kg_m3, "density")?;
         let mu_dynamic = m.mu_dynamic.unwrap_or(m.mu_static);
-        coefficients(cx, &f(""), m.restitution, m.mu_static, mu_dynamic, m.mu_rolling)?;
+        coefficients(
+            cx,
+            &f(""),
+            m.restitution,
+            m.mu_static,
+            mu_dynamic,
+            m.mu_rolling,
+        )?;
         out.push(Material {
             name: m.name.clone(),
             young_pa: m.young_pa,
@@ -164,8 +243,19 @@ fn materials(cx: &Ctx, specs: &[MaterialSpec]) -> Result<Vec<Material>> {
 /// Range checks of one coefficient set; `base` ends with `.` (`materials[0].`).
 fn coefficients(cx: &Ctx, base: &str, e: f64, mu_s: f64, mu_d: f64, mu_r: f64) -> Result<()> {
     if !(e > 0.0 && e <= 1.0) {
-        let fix = if e > 1.0 { "use a value ≤ 1 (1 is perfectly elastic)" } else { "use a small positive value such as 0.05 (e = 0 cannot be modelled by the damped laws)" };
-        return Err(cx.invalid(format!("{base}restitution"), format!("= {} is out of range: the coefficient of restitution must be in (0, 1]", num(e)), fix));
+        let fix = if e > 1.0 {
+            "use a value ≤ 1 (1 is perfectly elastic)"
+        } else {
+            "use a small positive value such as 0.05 (e = 0 cannot be modelled by the damped laws)"
+        };
+        return Err(cx.invalid(
+            format!("{base}restitution"),
+            format!(
+                "= {} is out of range: the coefficient of restitution must be in (0, 1]",
+                num(e)
+            ),
+            fix,
+        ));
     }
     cx.non_negative(&format!("{base}mu_static"), mu_s, "static friction")?;
     cx.non_negative(&format!("{base}mu_dynamic"), mu_d, "dynamic friction")?;
@@ -180,7 +270,11 @@ fn coefficients(cx: &Ctx, base: &str, e: f64, mu_s: f64, mu_d: f64, mu_r: f64) -
     Ok(())
 }
 
-fn pairs(cx: &Ctx, materials: &[Material], overrides: &[PairSpec]) -> Result<Vec<PairCoefficients>> {
+fn pairs(
+    cx: &Ctx,
+    materials: &[Material],
+    overrides: &[PairSpec],
+) -> Result<Vec<PairCoefficients>> {
     let n = materials.len();
     let mut table = Vec::with_capacity(n * n);
     for a in materials {
@@ -196,11 +290,25 @@ fn pairs(cx: &Ctx, materials: &[Material], overrides: &[PairSpec]) -> Result<Vec
     let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
     let mut seen: Vec<(u16, u16)> = Vec::new();
     for (i, p) in overrides.iter().enumerate() {
-        let a = cx.lookup(&format!("pairs[{i}].materials[0]"), &p.materials[0], &known, "material")?;
-        let b = cx.lookup(&format!("pairs[{i}].materials[1]"), &p.materials[1], &known, "material")?;
+        let a = cx.lookup(
+            &format!("pairs[{i}].materials[0]"),
+            &p.materials[0],
+            &known,
+            "material",
+        )?;
+        let b = cx.lookup(
+            &format!("pairs[{i}].materials[1]"),
+            &p.materials[1],
+            &known,
+            "material",
+        )?;
         let key = (a.min(b), a.max(b));
         if let Some(j) = seen.iter().position(|k| *k == key) {
-            return Err(cx.invalid(format!("pairs[{i}].materials"), format!("repeats the pair of pairs[{j}]"), "merge the two entries into one"));
+            return Err(cx.invalid(
+                format!("pairs[{i}].materials"),
+                format!("repeats the pair of pairs[{j}]"),
+                "merge the two entries into one",
+            ));
         }
         seen.push(key);
         let mix = &table[a as usize * n + b as usize];
@@ -210,113 +318,16 @@ fn pairs(cx: &Ctx, materials: &[Material], overrides: &[PairSpec]) -> Result<Vec
             mu_dynamic: p.mu_dynamic.unwrap_or(mix.mu_dynamic),
             mu_rolling: p.mu_rolling.unwrap_or(mix.mu_rolling),
         };
-        coefficients(cx, &format!("pairs[{i}]."), c.restitution, c.mu_static, c.mu_dynamic, c.mu_rolling)?;
+        coefficients(
+            cx,
+            &format!("pairs[{i}]."),
+            c.restitution,
+            c.mu_static,
+            c.mu_dynamic,
+            c.mu_rolling,
+        )?;
         table[a as usize * n + b as usize] = c.clone();
         table[b as usize * n + a as usize] = c;
     }
     Ok(table)
-}
-
-fn laws(cx: &Ctx, c: &ContactSpec) -> Result<ContactLaws> {
-    let normal = match &c.normal {
-        NormalLawSpec::Linear { stiffness_n_m } => NormalLawKind::Linear {
-            stiffness_n_m: cx.positive("contact.normal.stiffness_n_m", *stiffness_n_m, "the stiffness")?,
-        },
-        NormalLawSpec::Hertz {} => NormalLawKind::Hertz,
-        NormalLawSpec::HertzMindlin {} => NormalLawKind::HertzMindlin,
-        NormalLawSpec::WaltonBraun { k_load_n_m } => NormalLawKind::WaltonBraun {
-            k_load_n_m: cx.positive("contact.normal.k_load_n_m", *k_load_n_m, "the loading stiffness")?,
-        },
-        NormalLawSpec::Generalized { k, alpha, c } => NormalLawKind::Generalized {
-            k: cx.positive("contact.normal.k", *k, "k")?,
-            alpha: cx.positive("contact.normal.alpha", *alpha, "the exponent alpha")?,
-            c: cx.non_negative("contact.normal.c", *c, "the damping c")?,
-        },
-    };
-    let tangential = match &c.tangential {
-        TangentialLawSpec::Mindlin {} => TangentialLawKind::Mindlin,
-        TangentialLawSpec::None {} => TangentialLawKind::None,
-        TangentialLawSpec::Spring { stiffness_n_m } => TangentialLawKind::Spring {
-            stiffness_n_m: cx.positive("contact.tangential.stiffness_n_m", *stiffness_n_m, "the stiffness")?,
-        },
-        TangentialLawSpec::Generalized { k, beta, c } => TangentialLawKind::Generalized {
-            k: cx.positive("contact.tangential.k", *k, "k")?,
-            beta: cx.positive("contact.tangential.beta", *beta, "the exponent beta")?,
-            c: cx.non_negative("contact.tangential.c", *c, "the damping c")?,
-        },
-    };
-    let friction = match &c.friction {
-        FrictionSpec::SlipSpeed { epsilon_m_s } => FrictionMode::SlipSpeed {
-            epsilon_m_s: cx.non_negative("contact.friction.epsilon_m_s", *epsilon_m_s, "the speed threshold")?,
-        },
-        FrictionSpec::GrainSpeed { epsilon_m_s } => FrictionMode::GrainSpeed {
-            epsilon_m_s: cx.non_negative("contact.friction.epsilon_m_s", *epsilon_m_s, "the speed threshold")?,
-        },
-    };
-    let rolling = match &c.rolling {
-        RollingLawSpec::None {} => RollingLawKind::None,
-        RollingLawSpec::ConstantTorque {} => RollingLawKind::ConstantTorque,
-        RollingLawSpec::SpringDashpot { damping } => RollingLawKind::SpringDashpot {
-            damping: cx.non_negative("contact.rolling.damping", *damping, "the damping ratio")?,
-        },
-    };
-    Ok(ContactLaws { normal, tangential, friction, rolling, clamp_attractive: c.clamp_attractive })
-}
-
-fn run_control(cx: &Ctx, run: &RunSpec, gravity: Vec3, grains: &GrainSet, walls: &[Wall]) -> Result<RunControl> {
-    let duration_s = cx.positive("run.duration_s", run.duration_s, "the duration")?;
-    let settle_s = cx.non_negative("run.settle_s", run.settle_s, "the settling time")?;
-    let dt = match (run.dt_s, run.dt_safety) {
-        (DtChoice::Fixed(_), Some(_)) => {
-            return Err(cx.invalid("run.dt_safety", "only applies when dt_s is \"auto\"", "remove dt_safety, or set dt_s to \"auto\""));
-        }
-        (DtChoice::Fixed(dt_s), None) => TimeStepChoice::Fixed { dt_s: cx.positive("run.dt_s", dt_s, "the time step")? },
-        (DtChoice::Auto(_), safety) => {
-            let safety = safety.unwrap_or(DEFAULT_SAFETY);
-            if !(safety > 0.0 && safety <= 1.0) {
-                return Err(cx.invalid("run.dt_safety", format!("= {} is out of range: the safety factor must be in (0, 1]", num(safety)), format!("use a value such as {DEFAULT_SAFETY}")));
-            }
-            TimeStepChoice::Auto { safety }
-        }
-    };
-    let expected_speed_m_s = match run.expected_speed_m_s {
-        Some(v) => cx.positive("run.expected_speed_m_s", v, "the expected speed")?,
-        None => default_expected_speed(gravity, grains, walls),
-    };
-    let output_interval_s = match run.output_interval_s {
-        Some(v) => cx.positive("run.output_interval_s", v, "the output interval")?,
-        None => duration_s / 100.0,
-    };
-    Ok(RunControl { duration_s, settle_s, dt, expected_speed_m_s, output_interval_s, write_particles: run.particles, seed: run.seed })
-}
-
-/// max(largest surface speed, √(2 |g| h), 0.1) — see `RunSpec::expected_speed_m_s`.
-fn default_expected_speed(gravity: Vec3, grains: &GrainSet, walls: &[Wall]) -> f64 {
-    let surface = (0..grains.len())
-        .map(|i| grains.velocity[i].length() + grains.angular_velocity[i].length() * grains.radius[i])
-        .fold(0.0, f64::max);
-    let g = gravity.length();
-    let mut drop = 0.0;
-    if g > 0.0 && !grains.is_empty() {
-        let down = gravity / g;
-        let depth: Vec<f64> = grains.position.iter().map(|p| p.dot(down)).collect();
-        let top = depth.iter().copied().fold(f64::INFINITY, f64::min);
-        let bottom = depth.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let d_max = 2.0 * grains.radius.iter().copied().fold(0.0, f64::max);
-        let floor = walls.iter().filter_map(|w| floor_depth(&w.shape, down)).fold(f64::NEG_INFINITY, f64::max);
-        drop = (bottom - top + d_max).max(floor - top);
-    }
-    surface.max((2.0 * g * drop).sqrt()).max(0.1)
-}
-
-/// Depth along `down` of a wall grains can fall onto: a plane facing up, a cylinder bottom
-/// with an upward axis, a mesh's lowest vertex.
-fn floor_depth(shape: &WallShape, down: Vec3) -> Option<f64> {
-    const UPRIGHT: f64 = 0.99;
-    match shape {
-        WallShape::Plane { point, normal } if normal.dot(-down) > UPRIGHT => Some(point.dot(down)),
-        WallShape::Cylinder { base, axis, bottom: true, .. } if axis.dot(-down) > UPRIGHT => Some(base.dot(down)),
-        WallShape::Mesh { mesh, .. } => mesh.vertices.iter().map(|v| v.dot(down)).reduce(f64::max),
-        _ => None,
-    }
 }

@@ -3,13 +3,13 @@
 
 use std::sync::Arc;
 
-use crate::geometry::mesh_io::{load_mesh, place, Placement};
+use crate::geometry::mesh_io::{Placement, load_mesh, place};
 use crate::math::Vec3;
 use crate::model::{Material, Wall, WallShape};
 
-use super::file::{BoxWallSpec, CylinderWallSpec, MeshWallSpec, WallSpec};
-use super::validate::{quoted_list, unique_names, vec, Ctx};
 use super::ScenarioError;
+use super::file::{BoxWallSpec, CylinderWallSpec, MeshWallSpec, WallSpec};
+use super::validate::{Ctx, quoted_list, unique_names, vec};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -58,18 +58,31 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
             ));
         }
         let mut add = |name: String, shape: WallShape| {
-            out.push(Wall { name, material, shape });
+            out.push(Wall {
+                name,
+                material,
+                shape,
+            });
             from.push(i);
         };
         if let Some(p) = &w.plane {
             let normal = cx.direction(&format!("{base}.plane.normal"), p.normal)?;
-            add(w.name.clone(), WallShape::Plane { point: Vec3::from_array(p.point_m), normal });
+            add(
+                w.name.clone(),
+                WallShape::Plane {
+                    point: Vec3::from_array(p.point_m),
+                    normal,
+                },
+            );
         } else if let Some(b) = &w.cuboid {
             for (name, shape) in box_planes(cx, &format!("{base}.box"), b)? {
                 add(format!("{}.{name}", w.name), shape);
             }
         } else if let Some(c) = &w.cylinder {
-            add(w.name.clone(), cylinder(cx, &format!("{base}.cylinder"), c)?);
+            add(
+                w.name.clone(),
+                cylinder(cx, &format!("{base}.cylinder"), c)?,
+            );
         } else if let Some(m) = &w.mesh {
             add(w.name.clone(), mesh(cx, &format!("{base}.mesh"), m)?);
         }
@@ -85,7 +98,11 @@ fn box_planes(cx: &Ctx, field: &str, b: &BoxWallSpec) -> Result<Vec<(&'static st
     if !(max - min).cmpgt(Vec3::ZERO).all() {
         return Err(cx.invalid(
             format!("{field}.max_m"),
-            format!("= {} is not above min_m = {} on every axis", vec(b.max_m), vec(b.min_m)),
+            format!(
+                "= {} is not above min_m = {} on every axis",
+                vec(b.max_m),
+                vec(b.min_m)
+            ),
             "make every component of max_m larger than the same component of min_m",
         ));
     }
@@ -106,7 +123,8 @@ fn cylinder(cx: &Ctx, field: &str, c: &CylinderWallSpec) -> Result<WallShape> {
     let radius_m = cx.positive(&format!("{field}.radius_m"), c.radius_m, "the radius")?;
     let height_m = cx.positive(&format!("{field}.height_m"), c.height_m, "the height")?;
     let orifice_field = format!("{field}.orifice_radius_m");
-    let orifice_radius_m = cx.non_negative(&orifice_field, c.orifice_radius_m, "the orifice radius")?;
+    let orifice_radius_m =
+        cx.non_negative(&orifice_field, c.orifice_radius_m, "the orifice radius")?;
     if orifice_radius_m >= radius_m {
         return Err(cx.invalid(
             orifice_field,
@@ -146,7 +164,11 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
     };
     let file_field = format!("{field}.file");
     if m.file.trim().is_empty() {
-        return Err(cx.invalid(file_field, "is empty", "give the path of an STL or OBJ file"));
+        return Err(cx.invalid(
+            file_field,
+            "is empty",
+            "give the path of an STL or OBJ file",
+        ));
     }
     let folder = cx.path.parent().unwrap_or(std::path::Path::new(""));
     let resolved = folder.join(&m.file);
@@ -162,7 +184,14 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
             "export the mesh again, or remove the wall",
         ));
     }
-    let placement = Placement { scale, rotation_axis_angle, translation: Vec3::from_array(m.translate_m) };
+    let placement = Placement {
+        scale,
+        rotation_axis_angle,
+        translation: Vec3::from_array(m.translate_m),
+    };
     place(&mut data, &placement);
-    Ok(WallShape::Mesh { mesh: Arc::new(data), source: resolved.display().to_string() })
+    Ok(WallShape::Mesh {
+        mesh: Arc::new(data),
+        source: resolved.display().to_string(),
+    })
 }

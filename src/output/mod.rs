@@ -1,0 +1,11 @@
+//! Outputs of a run: the run record, the summary table and particle snapshots. Every
+//! whole file is written atomically (temporary file, fsync, rename), so a file that is
+//! there is complete; the summary table grows by whole flushed rows.
+
+mod atomic;
+mod particles;
+mod summary;
+
+pub use atomic::{write_atomic, OutputError};
+pub use particles::write_particles;
+pub use summary::{SummaryRow, SummaryWriter};

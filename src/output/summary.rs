@@ -1,0 +1,67 @@
+//! The summary table `summary.csv`: one row per output interval, flushed as written.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::OutputError;
+
+/// One row of the summary table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SummaryRow {
+    /// Time (s).
+    pub t_s: f64,
+    /// Step number.
+    pub step: u64,
+    /// Translational kinetic energy (J).
+    pub ke_trans_j: f64,
+    /// Rotational kinetic energy (J).
+    pub ke_rot_j: f64,
+    /// Gravitational potential energy, zero at z = 0 along g (J).
+    pub pe_grav_j: f64,
+    /// Grain–grain contacts.
+    pub contacts: usize,
+    /// Grain–wall contacts.
+    pub wall_contacts: usize,
+    /// Largest overlap over the smaller diameter of its pair.
+    pub max_overlap_over_d: f64,
+    /// Mean grain–grain contacts per grain, 2 C / N.
+    pub coordination: f64,
+    /// Largest grain speed (m/s).
+    pub max_speed_m_s: f64,
+}
+
+const HEADER: &str = "t_s,step,ke_trans_J,ke_rot_J,pe_grav_J,contacts,wall_contacts,max_overlap_over_d,coordination,max_speed_m_s\n";
+
+/// Appends rows to `summary.csv`.
+pub struct SummaryWriter {
+    path: PathBuf,
+    out: BufWriter<File>,
+}
+
+impl SummaryWriter {
+    /// Create the file (replacing an old one) and write the header.
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let f = File::create(path).map_err(|e| OutputError::new(path, e))?;
+        let mut w = SummaryWriter { path: path.to_path_buf(), out: BufWriter::new(f) };
+        w.write_raw(HEADER)?;
+        Ok(w)
+    }
+
+    /// Append one row and flush it.
+    pub fn write(&mut self, r: &SummaryRow) -> Result<(), OutputError> {
+        let line = format!(
+            "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e}\n",
+            r.t_s, r.step, r.ke_trans_j, r.ke_rot_j, r.pe_grav_j, r.contacts, r.wall_contacts,
+            r.max_overlap_over_d, r.coordination, r.max_speed_m_s
+        );
+        self.write_raw(&line)
+    }
+
+    fn write_raw(&mut self, s: &str) -> Result<(), OutputError> {
+        self.out
+            .write_all(s.as_bytes())
+            .and_then(|_| self.out.flush())
+            .map_err(|e| OutputError::new(&self.path, e))
+    }
+}

@@ -1,0 +1,188 @@
+//! Running a model to its end: time step, outputs, progress, the stability guard.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::guard::{self, Instability};
+use super::timestep::{self, TimeStep, UnstableTimeStep};
+use super::Simulation;
+use crate::backend::rapier::RapierBackend;
+use crate::backend::Backend;
+use crate::contact::PairTable;
+use crate::model::Model;
+use crate::output::{write_atomic, write_particles, OutputError, SummaryRow, SummaryWriter};
+
+/// Which backend finds the contacts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum BackendKind {
+    /// Rapier broad phase with our contact geometry and laws.
+    Rapier,
+}
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Output folder (created).
+    pub out_dir: PathBuf,
+    /// Backend.
+    pub backend: BackendKind,
+    /// Replaces the scenario's `run.duration_s`.
+    pub duration_s: Option<f64>,
+    /// Run a fixed dt above the stability limit anyway.
+    pub allow_unstable: bool,
+    /// Show a progress bar on stderr (hidden anyway when stderr is not a terminal).
+    pub progress: bool,
+    /// The scenario file, recorded in run.json.
+    pub scenario_path: Option<PathBuf>,
+}
+
+/// Why a run could not be done.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The fixed dt is above the stability limit.
+    #[error(transparent)]
+    TimeStep(#[from] UnstableTimeStep),
+    /// An output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunReport {
+    /// "completed" or "unstable".
+    pub status: &'static str,
+    /// Set when the guard stopped the run.
+    pub instability: Option<Instability>,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached (s).
+    pub time_s: f64,
+    /// Wall-clock time (s).
+    pub wall_s: f64,
+    /// The time step.
+    pub dt: TimeStep,
+    /// Peak total kinetic energy seen at the outputs (J).
+    pub ke_peak_j: f64,
+    /// Final total kinetic energy (J).
+    pub ke_final_j: f64,
+}
+
+fn make_backend(kind: BackendKind, model: &Model) -> Box<dyn Backend> {
+    match kind {
+        BackendKind::Rapier => Box::new(RapierBackend::new(model)),
+    }
+}
+
+/// Run `model` with `opts`, writing run.json, summary.csv and particle snapshots.
+pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
+    let laws = PairTable::new(model);
+    let dt = timestep::choose(model, &laws, opts.allow_unstable)?;
+    let dir = &opts.out_dir;
+    let mkdir = |p: &Path| std::fs::create_dir_all(p).map_err(|e| OutputError::new(p, e));
+    mkdir(dir)?;
+    if model.control.write_particles {
+        mkdir(&dir.join("particles"))?;
+    }
+    let duration = opts.duration_s.unwrap_or(model.control.duration_s);
+    let total = model.control.settle_s + duration;
+    let steps = (total / dt.dt_s).ceil() as u64;
+    let every = ((model.control.output_interval_s / dt.dt_s).round() as u64).max(1);
+    write_run_json(model, opts, &dt, None)?;
+
+    let started = Instant::now();
+    let mut sim = Simulation::new(model, make_backend(opts.backend, model), dt.dt_s);
+    let mut summary = SummaryWriter::create(&dir.join("summary.csv"))?;
+    let bar = progress_bar(opts.progress, steps);
+    let mut frame = 0usize;
+    let (mut ke_peak, mut ke_now) = (0.0f64, 0.0f64);
+    let mut instability = None;
+    let mut output = |sim: &Simulation, frame: &mut usize| -> Result<f64, OutputError> {
+        let row = summary_row(sim, model);
+        summary.write(&row)?;
+        if model.control.write_particles {
+            write_particles(&dir.join("particles").join(format!("{:06}.csv", *frame)), &sim.state)?;
+        }
+        *frame += 1;
+        Ok(row.ke_trans_j + row.ke_rot_j)
+    };
+    ke_peak = ke_peak.max(output(&sim, &mut frame)?);
+    for n in 1..=steps {
+        sim.step();
+        if let Some(bad) = guard::check(&sim.state, &sim.stats(), dt.dt_s, dt.limits.stability_s) {
+            instability = Some(bad);
+            break;
+        }
+        if n % every == 0 || n == steps {
+            ke_now = output(&sim, &mut frame)?;
+            ke_peak = ke_peak.max(ke_now);
+            bar.set_position(n);
+            bar.set_message(format!("t = {:.4} s", sim.state.time));
+        }
+    }
+    bar.finish_and_clear();
+    let report = RunReport {
+        status: if instability.is_some() { "unstable" } else { "completed" },
+        instability,
+        steps: sim.state.step,
+        time_s: sim.state.time,
+        wall_s: started.elapsed().as_secs_f64(),
+        dt: dt.clone(),
+        ke_peak_j: ke_peak,
+        ke_final_j: ke_now,
+    };
+    write_run_json(model, opts, &dt, Some(&report))?;
+    Ok(report)
+}
+
+fn summary_row(sim: &Simulation, model: &Model) -> SummaryRow {
+    let s = &sim.state;
+    let st = sim.stats();
+    SummaryRow {
+        t_s: s.time,
+        step: s.step,
+        ke_trans_j: s.ke_trans(),
+        ke_rot_j: s.ke_rot(),
+        pe_grav_j: s.pe_grav(model.gravity),
+        contacts: st.grain_contacts,
+        wall_contacts: st.wall_contacts,
+        max_overlap_over_d: st.max_overlap_over_d,
+        coordination: if s.is_empty() { 0.0 } else { 2.0 * st.grain_contacts as f64 / s.len() as f64 },
+        max_speed_m_s: s.v.iter().map(|v| v.length()).fold(0.0, f64::max),
+    }
+}
+
+fn progress_bar(show: bool, steps: u64) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  {per_sec}  ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn write_run_json(model: &Model, opts: &RunOptions, dt: &TimeStep, report: Option<&RunReport>) -> Result<(), OutputError> {
+    let mut resolved = serde_json::to_value(model).unwrap_or(serde_json::Value::Null);
+    if let Some(obj) = resolved.as_object_mut() {
+        obj.remove("grains"); // the grains are in particles/000000.csv
+    }
+    let doc = serde_json::json!({
+        "mixdem_version": env!("CARGO_PKG_VERSION"),
+        "rapier3d_f64_version": "0.36",
+        "scenario": opts.scenario_path,
+        "backend": opts.backend,
+        "status": report.map_or("running", |r| r.status),
+        "counts": { "grains": model.grains.len(), "walls": model.walls.len(), "materials": model.materials.len() },
+        "dt": dt,
+        "report": report,
+        "model": resolved,
+    });
+    let path = opts.out_dir.join("run.json");
+    let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    write_atomic(&path, text.as_bytes())
+}

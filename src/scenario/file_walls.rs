@@ -1,0 +1,108 @@
+//! Scenario-file types of walls: planes, boxes, cylinders and meshes.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::file::Vec3Spec;
+use super::file_grains::default_axis;
+
+/// A wall: a name, a material and exactly one shape key (`plane`, `box`, `cylinder` or
+/// `mesh`).
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Unique name used in outputs (a box's faces are named `NAME.xmin`, `NAME.xmax`, ...).
+    pub name: String,
+    /// Material name.
+    pub material: String,
+    /// Infinite plane.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plane: Option<PlaneWallSpec>,
+    /// Axis-aligned box made of inward-facing infinite planes.
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    pub cuboid: Option<BoxWallSpec>,
+    /// Finite cylinder with the grains inside, optionally with a flat bottom and an orifice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<CylinderWallSpec>,
+    /// Static triangle mesh read from an STL or OBJ file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshWallSpec>,
+}
+
+/// An infinite plane; grains live on the side its normal points to.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneWallSpec {
+    /// A point of the plane (m).
+    pub point_m: Vec3Spec,
+    /// Normal pointing into the grains' side (normalised; non-zero).
+    pub normal: Vec3Spec,
+}
+
+/// An axis-aligned box wall: 6 inward-facing infinite planes `NAME.xmin`, `NAME.xmax`,
+/// `NAME.ymin`, `NAME.ymax`, `NAME.zmin`, `NAME.zmax` (5 without `zmax` when `open_top`).
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BoxWallSpec {
+    /// Lower corner (m).
+    pub min_m: Vec3Spec,
+    /// Upper corner (m), > `min_m` on every axis.
+    pub max_m: Vec3Spec,
+    /// Leave out the top face (the plane at `max_m` z). Default false (closed box).
+    #[serde(default)]
+    pub open_top: bool,
+}
+
+/// A finite cylinder wall with the grains inside.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderWallSpec {
+    /// Centre of the bottom end (m).
+    pub base_m: Vec3Spec,
+    /// Axis direction from the bottom up (normalised; non-zero). Default `[0, 0, 1]`.
+    #[serde(default = "default_axis")]
+    pub axis: Vec3Spec,
+    /// Inner radius (m), > 0.
+    pub radius_m: f64,
+    /// Height (m), > 0.
+    pub height_m: f64,
+    /// Flat bottom at `base_m`. Default false (an open tube).
+    #[serde(default)]
+    pub bottom: bool,
+    /// Radius of a central circular orifice in the bottom (m), in [0, `radius_m`).
+    /// Default 0 (closed). Needs `bottom`.
+    #[serde(default)]
+    pub orifice_radius_m: f64,
+}
+
+/// A mesh wall: the file's vertices are scaled, then rotated, then translated.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MeshWallSpec {
+    /// STL or OBJ file, relative to the scenario file's folder (or absolute).
+    pub file: String,
+    /// Uniform scale factor applied first (e.g. 0.001 for a file in millimetres), > 0.
+    /// Default 1.
+    #[serde(default = "default_scale")]
+    pub scale: f64,
+    /// Rotation applied after scaling. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotate: Option<RotationSpec>,
+    /// Translation applied last (m). Default zero.
+    #[serde(default)]
+    pub translate_m: Vec3Spec,
+}
+
+fn default_scale() -> f64 {
+    1.0
+}
+
+/// A rotation about an axis through the origin, right-handed.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RotationSpec {
+    /// Rotation axis (normalised; non-zero).
+    pub axis: Vec3Spec,
+    /// Angle (degrees).
+    pub angle_deg: f64,
+}

@@ -1,0 +1,138 @@
+//! Start-up overlap checks of all grains: between grains (any sources) and against plane and
+//! cylinder walls, reported with the field path of the grains' source.
+
+use crate::model::{GrainSet, Wall, WallShape};
+
+use super::ScenarioError;
+use super::fill::TOUCH_TOL;
+use super::grid;
+use super::validate::{Ctx, num, vec};
+
+type Result<T> = std::result::Result<T, ScenarioError>;
+
+/// Where a grain came from, for messages.
+#[derive(Clone, Copy)]
+pub(crate) struct Origin {
+    /// Index of the source in `grains`.
+    pub source: usize,
+    /// Index of the grain within its source.
+    pub index: usize,
+    /// Whether the source is an explicit list.
+    pub explicit: bool,
+}
+
+impl Origin {
+    fn field(self) -> String {
+        if self.explicit {
+            format!("grains[{}].explicit[{}]", self.source, self.index)
+        } else {
+            format!("grains[{}].fill", self.source)
+        }
+    }
+
+    fn describe(self) -> String {
+        if self.explicit {
+            self.field()
+        } else {
+            format!("grain {} of {}", self.index, self.field())
+        }
+    }
+}
+
+/// No two grains may overlap (touching is fine); the first overlapping pair is reported.
+pub(crate) fn check_grains(cx: &Ctx, set: &GrainSet, origins: &[Origin]) -> Result<()> {
+    if let Some((i, j)) = grid::first_overlap(&set.position, &set.radius) {
+        let (a, b) = (origins[i], origins[j]);
+        let fix = if a.source == b.source {
+            "move the grains apart or make them smaller"
+        } else {
+            "keep the sources apart (grains may touch but not overlap)"
+        };
+        return Err(cx.invalid(
+            b.field(),
+            format!(
+                "{} at {} overlaps {} at {}: their centres are {} m apart, less than the sum of their radii {} m",
+                if b.explicit { "the grain".to_string() } else { format!("grain {}", b.index) },
+                vec(set.position[j].to_array()),
+                a.describe(),
+                vec(set.position[i].to_array()),
+                num(set.position[i].distance(set.position[j])),
+                num(set.radius[i] + set.radius[j]),
+            ),
+            fix,
+        ));
+    }
+    Ok(())
+}
+
+/// Grains must not start overlapping (or behind) plane and cylinder walls. Mesh walls are
+/// not checked.
+pub(crate) fn check_walls(
+    cx: &Ctx,
+    set: &GrainSet,
+    origins: &[Origin],
+    walls: &[Wall],
+) -> Result<()> {
+    for w in walls {
+        for (g, (&p, &r)) in set.position.iter().zip(&set.radius).enumerate() {
+            let slack = TOUCH_TOL * r;
+            let bad = match &w.shape {
+                WallShape::Plane { point, normal } => {
+                    let gap = (p - *point).dot(*normal);
+                    (gap < r - slack).then(|| {
+                        format!(
+                            "its centre is {} m from the plane, less than its radius {} m",
+                            num(gap),
+                            num(r)
+                        )
+                    })
+                }
+                WallShape::Cylinder {
+                    base,
+                    axis,
+                    radius_m,
+                    height_m,
+                    bottom,
+                    orifice_radius_m,
+                } => {
+                    let rel = p - *base;
+                    let t = rel.dot(*axis);
+                    let rho = (rel - *axis * t).length();
+                    if (0.0..=*height_m).contains(&t) && rho > radius_m - r + slack {
+                        Some(format!(
+                            "its centre is {} m from the axis: more than radius_m minus its radius",
+                            num(rho)
+                        ))
+                    } else if *bottom
+                        && t.abs() < r - slack
+                        && rho < *radius_m
+                        && rho >= *orifice_radius_m
+                    {
+                        Some(format!(
+                            "its centre is {} m from the bottom, less than its radius {} m",
+                            num(t),
+                            num(r)
+                        ))
+                    } else {
+                        None
+                    }
+                }
+                WallShape::Mesh { .. } => None,
+            };
+            if let Some(why) = bad {
+                let o = origins[g];
+                let who = if o.explicit {
+                    "the grain".to_string()
+                } else {
+                    format!("grain {}", o.index)
+                };
+                return Err(cx.invalid(
+                    o.field(),
+                    format!("{who} at {} overlaps or lies outside wall \"{}\": {why}", vec(p.to_array()), w.name),
+                    "move the grains (or the fill region) inside the walls, at least one radius away",
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -29,15 +29,14 @@ fn impact(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall: boo
     let mut g = GrainSet::default();
     // start 2.37 steps of approach from touching: an arbitrary phase of the step grid
     let gap = 2.37 * v * dt;
-    let walls;
-    if wall {
+    let walls = if wall {
         g.push(r, 0, 0, Vec3::new(r + gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
-        walls = vec![plane(Vec3::ZERO, Vec3::X, 1)];
+        vec![plane(Vec3::ZERO, Vec3::X, 1)]
     } else {
         g.push(r, 0, 0, Vec3::new(-(r + 0.5 * gap), 0.0, 0.0), Vec3::new(v, 0.0, 0.0));
         g.push(r, 0, 0, Vec3::new(r + 0.5 * gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
-        walls = vec![];
-    }
+        vec![]
+    };
     let m = model(materials, laws, g, walls, Vec3::ZERO);
     let mut sim = rapier_sim(&m, dt);
     let overlap = |s: &mixdem::dynamics::GrainState| {

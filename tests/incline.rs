@@ -122,6 +122,13 @@ fn rolling_without_slip_below_the_friction_limit() {
         println!("rolling θ={deg}°: a = {a:.6} vs {a_ref:.6} ({:.2e}); Rα = {:.6}", rel(a, a_ref), R * alpha);
         assert!(rel(a, a_ref) < 0.01, "θ={deg}°: a = {a} vs {a_ref}");
         assert!(rel(R * alpha, a_ref) < 0.01, "θ={deg}°: Rα = {} vs {a_ref}", R * alpha);
+        // no slip: the contact point (lever arm R − δ = z, the centre's height) moves at most
+        // at ε = 1e-4 m/s, the speed below which the friction law treats a contact as stuck,
+        // while the centre moves at ≈ 0.2…0.7 m/s
+        let s = &sim.state;
+        let slip = s.v[0].x - s.x[0].z * s.w[0].y;
+        println!("  v = {:.4} m/s, slip speed {slip:.2e} m/s", s.v[0].x);
+        assert!(slip.abs() < 1e-4, "θ={deg}°: slip speed {slip}");
     }
 }
 

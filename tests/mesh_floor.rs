@@ -133,23 +133,27 @@ fn compare(floor: Arc<TriMeshData>, x: Vec3, v: Vec3, w: Vec3, gravity: Vec3, st
 /// on the plane: positions within 1e-6 m and the contact force within 1% of the weight at
 /// every step (the brief's tolerances; the geometry of a face contact is the plane's
 /// exactly, so only the change of contact key at the edge, which restarts the tangential
-/// spring, could make a difference). The crossing is asserted: the contact moves from one
-/// triangle to the other and the centre ends on the other side of the edge.
+/// spring, could make a difference; here nothing loads the spring, ξ ≈ 0, and the measured
+/// difference is at rounding level — the incline variant below loads it). The crossing is
+/// asserted: the contact moves from one
+/// triangle to the other and the centre ends on the other side of the edge. (Triangle 0
+/// of the diagonal split is the one below y = x; the path starts above it.)
 #[test]
 fn rolling_across_the_shared_edge_matches_the_plane() {
     let d = overlap_eq();
     let v = 0.5;
     let start_z = R - d;
-    for (name, floor, y, side) in [
-        ("diagonal", diagonal_square(), 0.05, (|p: Vec3| p.x - p.y) as fn(Vec3) -> f64),
-        ("x = 0 edge", rhombus_x0(), 0.01, |p: Vec3| p.x),
+    // (name, floor, path y, signed side of the edge, triangles from start to end)
+    for (name, floor, y, side, tris) in [
+        ("diagonal", diagonal_square(), 0.05, (|p: Vec3| p.x - p.y) as fn(Vec3) -> f64, [1, 0]),
+        ("x = 0 edge", rhombus_x0(), 0.01, |p: Vec3| p.x, [0, 1]),
     ] {
         let x0 = Vec3::new(-0.05, y, start_z);
         let steps = (0.25 / time_step()) as usize; // 12.5 cm of rolling
         let (c, sim) = compare(floor, x0, Vec3::new(v, 0.0, 0.0), Vec3::new(0.0, v / (R - d), 0.0), Vec3::new(0.0, 0.0, -G), steps);
         println!("{name}: max |Δx| = {:.3e} m, max |ΔF|/mg = {:.3e}, triangles {:?}, end x = {:.4}", c.dx, c.df, c.triangles, sim.state.x[0].x);
         assert!(side(x0) < 0.0 && side(sim.state.x[0]) > 0.0, "{name}: did not cross the edge");
-        assert_eq!(c.triangles, vec![0, 1], "{name}: contact should move from triangle 0 to 1");
+        assert_eq!(c.triangles, tris, "{name}: the contact should move from one triangle to the other");
         assert!(c.dx < 1e-6, "{name}: max |Δx| = {} m", c.dx);
         assert!(c.df < 0.01, "{name}: max |ΔF|/mg = {}", c.df);
     }
@@ -159,6 +163,12 @@ fn rolling_across_the_shared_edge_matches_the_plane() {
 /// rolls down across the x = 0 edge with a static friction force (2/7) m g sin θ held by
 /// the tangential spring. Starts at rest at the equilibrium overlap of the tilted load.
 /// Same tolerances as the horizontal case.
+///
+/// Regression test for a lost mesh contact history: contacts were keyed by triangle only,
+/// so when the touching point moved onto the neighbouring coplanar triangle the tangential
+/// spring restarted at ξ = 0 and the static friction force dropped to 0 for a step
+/// (max |ΔF|/mg was 0.098 = (2/7) sin θ). A new mesh contact now inherits the history of
+/// the same grain's contact with an adjacent triangle.
 #[test]
 fn rolling_down_an_incline_across_the_shared_edge_matches_the_plane() {
     let theta = 20f64.to_radians();

@@ -87,6 +87,34 @@ impl ContactTable {
         }
     }
 
+    /// Like [`Self::touch`], but a new contact takes over the history of one of
+    /// `predecessors` that is alive from the previous step and not yet touched in this
+    /// one (a grain rolling from one mesh triangle onto its neighbour keeps its tangential
+    /// spring). The flag is true only when no history was inherited.
+    #[inline]
+    pub fn touch_or_inherit(
+        &mut self,
+        key: ContactKey,
+        predecessors: impl Iterator<Item = ContactKey>,
+    ) -> (&mut ContactState, bool) {
+        if !self.map.contains_key(&key) {
+            let step = self.step;
+            let mut found = None;
+            for p in predecessors {
+                if p != key && self.map.get(&p).is_some_and(|e| e.step + 1 == step) {
+                    found = Some(p);
+                    break;
+                }
+            }
+            if let Some(p) = found {
+                let state = self.map.remove(&p).map(|e| e.state).unwrap_or_default();
+                let e = self.map.entry(key).or_insert(Entry { state, step });
+                return (&mut e.state, false);
+            }
+        }
+        self.touch(key)
+    }
+
     /// Drop every contact that was not touched in this step.
     pub fn end_step(&mut self) {
         let step = self.step;

@@ -8,6 +8,7 @@
 //!    and the displacement dt v(n+½) for the tangential spring (midpoint rule);
 //! 4. kick: v_{n+1} = v(n+½) + ½ dt a_{n+1} (+ the impulse correction of contacts that
 //!    start or end inside the step, `Interactions::edge_impulse`).
+//!
 //! The forces reach the velocities in the same step they are computed (no one-step lag):
 //! the scheme is second order, symplectic for conservative forces.
 

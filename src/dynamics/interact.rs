@@ -152,6 +152,14 @@ impl Interactions {
     /// Contact of grain `i` with a wall.
     #[inline]
     pub fn grain_wall(&mut self, s: &mut GrainState, i: usize, c: &WallContact) {
+        self.grain_wall_inherit(s, i, c, &[]);
+    }
+
+    /// Contact of grain `i` with a wall feature that may inherit the history of the same
+    /// grain's contact with one of the features `neighbours` of the same wall (adjacent
+    /// triangles of a mesh).
+    #[inline]
+    pub fn grain_wall_inherit(&mut self, s: &mut GrainState, i: usize, c: &WallContact, neighbours: &[u32]) {
         let (n, overlap, wall_velocity) = (c.normal, c.overlap, c.wall_velocity);
         let r = s.radius[i];
         let a = r - overlap;
@@ -171,7 +179,9 @@ impl Interactions {
         let m = s.mass[i];
         let geo = PairGeometry { r_eff: r, m_eff: m, i_roll: s.inertia[i] + m * r * r };
         let law = self.laws.get(s.material[i], self.wall_material[c.wall]);
-        let (state, new) = self.history.touch(ContactKey::wall(i as u32, c.wall as u32, c.sub));
+        let key = ContactKey::wall(i as u32, c.wall as u32, c.sub);
+        let preds = neighbours.iter().map(|&t| ContactKey::wall(i as u32, c.wall as u32, t));
+        let (state, new) = self.history.touch_or_inherit(key, preds);
         let out = law.evaluate(&geo, &kin, state);
         s.impulse[i] -= self.edge_impulse(law, &out, &kin, new) * n;
         s.f[i] += out.force_on_i(n);

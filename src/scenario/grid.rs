@@ -1,5 +1,8 @@
-//! A uniform hash grid of cubic cells for sphere overlap queries (random insertion and the
+//! A uniform grid of cubic cells for sphere overlap queries (random insertion and the
 //! start-up overlap check), so that 10^5 grains are checked in linear time.
+//!
+//! Cells hold linked lists of entries. The list heads live in a dense array over the bounding
+//! box when that takes at most [`DENSE_MAX_CELLS`] cells, else in a hash map (sparse scenes).
 
 use rustc_hash::FxHashMap;
 
@@ -7,65 +10,96 @@ use crate::math::Vec3;
 
 use super::fill::TOUCH_TOL;
 
-/// Uniform hash grid of cubic cells for sphere overlap queries. Correct for spheres whose
-/// diameters are all at most the cell size.
+/// Largest dense head array (4 bytes per cell).
+const DENSE_MAX_CELLS: usize = 1 << 24;
+
+/// End of a cell's list.
+const NONE: u32 = u32::MAX;
+
+enum Heads {
+    Dense { origin: Vec3, dims: [i64; 3], heads: Vec<u32> },
+    Sparse(FxHashMap<[i64; 3], u32>),
+}
+
+/// Grid of cubic cells for sphere overlap queries. Correct for spheres whose diameters are
+/// all at most the cell size and whose centres lie in the box given to [`CellGrid::new`].
 pub(crate) struct CellGrid {
     cell: f64,
-    cells: FxHashMap<[i64; 3], Vec<u32>>,
+    heads: Heads,
+    /// `(sphere id, next entry)` per stored sphere.
+    entries: Vec<(u32, u32)>,
 }
 
 impl CellGrid {
-    /// An empty grid with cells of edge `cell` (m), the largest diameter to be stored.
-    pub(crate) fn new(cell: f64) -> Self {
-        let cell = if cell > 0.0 && cell.is_finite() {
-            cell
+    /// An empty grid with cells of edge `cell` (m, the largest diameter to be stored) for
+    /// centres in the box `[lo, hi]`.
+    pub(crate) fn new(cell: f64, lo: Vec3, hi: Vec3) -> Self {
+        let cell = if cell > 0.0 && cell.is_finite() { cell } else { 1.0 };
+        let cells_along = |l: f64| (l / cell).floor() + 3.0;
+        let extent = (hi - lo).max(Vec3::ZERO);
+        let count = extent.to_array().iter().map(|&l| cells_along(l)).product::<f64>();
+        let heads = if lo.is_finite() && hi.is_finite() && count <= DENSE_MAX_CELLS as f64 {
+            let dims = extent.to_array().map(|l| cells_along(l) as i64);
+            Heads::Dense { origin: lo - Vec3::splat(cell), dims, heads: vec![NONE; count as usize] }
         } else {
-            1.0
+            Heads::Sparse(FxHashMap::default())
         };
-        CellGrid {
-            cell,
-            cells: FxHashMap::default(),
-        }
+        CellGrid { cell, heads, entries: Vec::new() }
     }
 
     fn key(&self, p: Vec3) -> [i64; 3] {
-        (p / self.cell).floor().to_array().map(|c| c as i64)
+        match &self.heads {
+            Heads::Dense { origin, dims, .. } => {
+                let k = ((p - *origin) / self.cell).floor().to_array();
+                [0, 1, 2].map(|i| (k[i] as i64).clamp(0, dims[i] - 1))
+            }
+            Heads::Sparse(_) => (p / self.cell).floor().to_array().map(|c| c as i64),
+        }
+    }
+
+    fn head(&self, key: [i64; 3]) -> u32 {
+        match &self.heads {
+            Heads::Dense { dims, heads, .. } => {
+                if (0..3).any(|i| key[i] < 0 || key[i] >= dims[i]) {
+                    return NONE;
+                }
+                heads[((key[2] * dims[1] + key[1]) * dims[0] + key[0]) as usize]
+            }
+            Heads::Sparse(map) => map.get(&key).copied().unwrap_or(NONE),
+        }
     }
 
     /// Store sphere `id` centred at `p`.
     pub(crate) fn insert(&mut self, id: u32, p: Vec3) {
         let key = self.key(p);
-        self.cells.entry(key).or_default().push(id);
+        let entry = self.entries.len() as u32;
+        let slot = match &mut self.heads {
+            Heads::Dense { dims, heads, .. } => {
+                &mut heads[((key[2] * dims[1] + key[1]) * dims[0] + key[0]) as usize]
+            }
+            Heads::Sparse(map) => map.entry(key).or_insert(NONE),
+        };
+        let next = std::mem::replace(slot, entry);
+        self.entries.push((id, next));
     }
 
-    /// The smallest stored id whose sphere overlaps the sphere (p, r), if any. Spheres are
-    /// looked up in `positions`/`radii` by id.
-    pub(crate) fn overlapping(
-        &self,
-        p: Vec3,
-        r: f64,
-        positions: &[Vec3],
-        radii: &[f64],
-    ) -> Option<u32> {
+    /// The smallest stored id whose sphere overlaps the sphere (p, r), if any (touching is
+    /// not overlapping). Spheres are looked up in `positions`/`radii` by id.
+    pub(crate) fn overlapping(&self, p: Vec3, r: f64, positions: &[Vec3], radii: &[f64]) -> Option<u32> {
         let [x, y, z] = self.key(p);
         let mut best: Option<u32> = None;
         for dz in -1..=1i64 {
             for dy in -1..=1i64 {
                 for dx in -1..=1i64 {
-                    let key = [
-                        x.saturating_add(dx),
-                        y.saturating_add(dy),
-                        z.saturating_add(dz),
-                    ];
-                    let Some(ids) = self.cells.get(&key) else {
-                        continue;
-                    };
-                    for &id in ids {
+                    let key = [x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)];
+                    let mut at = self.head(key);
+                    while let Some(&(id, next)) = self.entries.get(at as usize) {
                         let (q, s) = (positions[id as usize], radii[id as usize]);
                         let reach = (r + s) * (1.0 - TOUCH_TOL);
                         if p.distance_squared(q) < reach * reach && best.is_none_or(|b| id < b) {
                             best = Some(id);
                         }
+                        at = next;
                     }
                 }
             }
@@ -78,7 +112,9 @@ impl CellGrid {
 /// grain, with the smallest such `i`.
 pub(crate) fn first_overlap(positions: &[Vec3], radii: &[f64]) -> Option<(usize, usize)> {
     let d_max = radii.iter().copied().fold(0.0, f64::max) * 2.0;
-    let mut grid = CellGrid::new(d_max);
+    let lo = positions.iter().copied().fold(Vec3::INFINITY, Vec3::min);
+    let hi = positions.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
+    let mut grid = CellGrid::new(d_max, lo, hi);
     for (j, (&p, &r)) in positions.iter().zip(radii).enumerate() {
         if let Some(i) = grid.overlapping(p, r, positions, radii) {
             return Some((i as usize, j));

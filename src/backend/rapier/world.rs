@@ -45,6 +45,7 @@ pub struct RapierBackend {
     scratch_analytic: Vec<AnalyticContact>,
     scratch_mesh: Vec<MeshContact>,
     scratch_tris: Vec<u32>,
+    scratch_nbrs: Vec<u32>,
 }
 
 impl RapierBackend {
@@ -125,6 +126,7 @@ impl RapierBackend {
             scratch_analytic: Vec::new(),
             scratch_mesh: Vec::new(),
             scratch_tris: Vec::new(),
+            scratch_nbrs: Vec::new(),
         }
     }
 
@@ -219,6 +221,10 @@ impl RapierBackend {
                 self.scratch_mesh.clear();
                 sphere_mesh_contacts(c, r, mesh, topo, &self.scratch_tris, &mut self.scratch_mesh);
                 for mc in &self.scratch_mesh {
+                    self.scratch_nbrs.clear();
+                    for v in mesh.triangles[mc.triangle as usize] {
+                        self.scratch_nbrs.extend_from_slice(topo.vertex_triangles(v));
+                    }
                     let wc = WallContact {
                         wall: w,
                         sub: mc.triangle,
@@ -226,7 +232,7 @@ impl RapierBackend {
                         overlap: mc.overlap,
                         wall_velocity: Vec3::ZERO,
                     };
-                    ia.grain_wall(s, i, &wc);
+                    ia.grain_wall_inherit(s, i, &wc, &self.scratch_nbrs);
                 }
             }
         }

@@ -5,10 +5,12 @@
 //! ([`dynamics`]) are shared by every backend.
 
 pub mod backend;
+pub mod compare;
 pub mod contact;
 pub mod dynamics;
 pub mod geometry;
 pub mod math;
+pub mod measure;
 pub mod model;
 pub mod output;
 pub mod run;

@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand, ValueEnum};
 use mixdem::run::{self, BackendKind, RunError, RunOptions};
-use mixdem::scenario;
+use mixdem::{compare, scenario};
 
 #[derive(Parser)]
 #[command(name = "mixdem", version, about = "Soft-sphere DEM for granular mixing, on Rapier")]
@@ -22,6 +22,17 @@ struct Cli {
 enum BackendArg {
     /// Rapier broad phase, our contact geometry and laws.
     Rapier,
+    /// The in-house reference kernel (no Rapier): cell list with a Verlet skin, rayon.
+    Kernel,
+}
+
+impl From<BackendArg> for BackendKind {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Rapier => BackendKind::Rapier,
+            BackendArg::Kernel => BackendKind::Kernel,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -42,10 +53,35 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Worker threads for the kernel backend [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
         /// Run a fixed dt_s above the stability limit anyway (the guard still stops a run
         /// that blows up).
         #[arg(long)]
         allow_unstable: bool,
+    },
+    /// Run a scenario on both backends (or one backend against another kernel's output)
+    /// and write compare.csv and compare.json with the verdict. Exit 4 if they disagree.
+    Compare {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Output folder [default: out/<scenario name>-compare].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Simulated time (s), replacing the scenario's run.duration_s.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Compare against another kernel's particle CSVs (mixdem columns) in this folder,
+        /// run on --backend.
+        #[arg(long)]
+        against: Option<PathBuf>,
+        /// The mixdem backend compared with --against.
+        #[arg(long, value_enum, default_value = "kernel")]
+        backend: BackendArg,
+        /// Worker threads for the kernel backend [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Check a scenario without running it.
     Check {
@@ -73,6 +109,39 @@ fn real_main() -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&scenario::json_schema())?);
             Ok(ExitCode::SUCCESS)
         }
+        Command::Compare { scenario: path, out, duration, against, backend, threads } => {
+            let model = match scenario::load_path(&path) {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            let tol = compare::Tolerances::default();
+            let result = match &against {
+                None => compare::compare_backends(&model, duration, tol, threads),
+                Some(dir) => {
+                    let files = compare::external::frame_files(dir)?;
+                    let frames = files
+                        .iter()
+                        .map(|f| compare::external::read_csv_frame(f))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    compare::compare_external(&model, duration, tol, backend.into(), threads, &frames)
+                }
+            };
+            let report = match result {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("error: {}: {e}", path.display());
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
+            compare::write_report(&report, &out_dir).context("writing the comparison")?;
+            println!("{}
+  outputs in {}", report.verdict(), out_dir.display());
+            Ok(if report.pass { ExitCode::SUCCESS } else { ExitCode::from(4) })
+        }
         Command::Check { scenario: path } => match scenario::load_path(&path) {
             Ok(model) => {
                 println!(
@@ -89,7 +158,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 Ok(ExitCode::from(2))
             }
         },
-        Command::Run { scenario: path, out, backend, duration, quiet, allow_unstable } => {
+        Command::Run { scenario: path, out, backend, duration, quiet, threads, allow_unstable } => {
             let model = match scenario::load_path(&path) {
                 Ok(m) => m,
                 Err(e) => {
@@ -106,9 +175,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
             let opts = RunOptions {
                 out_dir: out_dir.clone(),
-                backend: match backend {
-                    BackendArg::Rapier => BackendKind::Rapier,
-                },
+                backend: backend.into(),
+                threads,
                 duration_s: duration,
                 allow_unstable,
                 progress: !quiet,

@@ -193,13 +193,21 @@ const FUZZ_BASE: &str = r#"{
      "material": "steel"}
   ],
   "walls": [
-    {"name": "bin", "material": "steel", "box": {"min_m": [0, 0, 0], "max_m": [0.05, 0.05, 0.2], "open_top": true}},
-    {"name": "tube", "material": "steel", "cylinder": {"base_m": [0.025, 0.025, 0], "radius_m": 0.04, "height_m": 0.2, "bottom": true, "orifice_radius_m": 0.005}},
-    {"name": "tetra", "material": "steel", "mesh": {"file": "../assets/tetra.stl", "scale": 0.001, "rotate": {"axis": [0, 0, 1], "angle_deg": 45}}}
+    {"name": "bin", "material": "steel",
+     "box": {"min_m": [0, 0, 0], "max_m": [0.05, 0.05, 0.2], "open_top": true}},
+    {"name": "tube", "material": "steel",
+     "cylinder": {"base_m": [0.025, 0.025, 0], "radius_m": 0.04, "height_m": 0.2,
+                  "bottom": true, "orifice_radius_m": 0.005}},
+    {"name": "tetra", "material": "steel",
+     "mesh": {"file": "../assets/tetra.stl", "scale": 0.001,
+              "rotate": {"axis": [0, 0, 1], "angle_deg": 45}}}
   ],
   "run": {"duration_s": 0.5, "settle_s": 0.1, "dt_s": "auto", "dt_safety": 0.2,
           "output_interval_s": 0.01, "particles": false, "seed": 7}
 }"#;
+
+/// Number of mutated scenarios fed to the loader.
+const MUTATIONS: usize = 20_000;
 
 const INSERTS: &[u8] = b"{}[]\",:-+.eE0123456789 \nabcxyz\\/\x00\xff";
 
@@ -237,7 +245,7 @@ fn random_mutations_never_panic() {
     assert_eq!(base_model.grains.len(), 29);
     let mut rng = Rng::new(2024);
     let (mut loaded, mut slowest) = (0, (Duration::ZERO, String::new()));
-    for round in 0..20_000 {
+    for round in 0..MUTATIONS {
         let text = String::from_utf8_lossy(&mutate(FUZZ_BASE.as_bytes(), &mut rng)).into_owned();
         let start = Instant::now();
         let result = catch_unwind(AssertUnwindSafe(|| load_str(&text, &origin)));
@@ -252,7 +260,7 @@ fn random_mutations_never_panic() {
         }
     }
     println!(
-        "{loaded} of 20000 mutations still loaded; slowest {:?}",
+        "{loaded} of {MUTATIONS} mutations still loaded; slowest {:?}",
         slowest.0
     );
     assert!(
@@ -265,4 +273,115 @@ fn random_mutations_never_panic() {
         loaded > 100,
         "too few mutations stayed valid ({loaded}): the test exercises little"
     );
+}
+
+#[test]
+fn shipped_scenarios_load() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    if !dir.is_dir() {
+        return;
+    }
+    let failures: Vec<String> = json_files(&dir)
+        .iter()
+        .filter_map(|f| load_path(f).err().map(|e| e.to_string()))
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "shipped scenarios fail to load:\n{}",
+        failures.join("\n")
+    );
+}
+
+fn scenario_with(grains: &str, extra: &str) -> String {
+    format!(
+        r#"{{"version": 1, {extra}
+  "materials": [{{"name": "g", "young_pa": 1e7, "poisson": 0.3, "density_kg_m3": 2500,
+                 "restitution": 0.5, "mu_static": 0.5}}],
+  "grains": [{grains}], "run": {{"duration_s": 1}}}}"#
+    )
+}
+
+#[test]
+fn extreme_values_neither_panic_nor_hang() {
+    let box_fill = |size: &str, more: &str| {
+        format!(
+            r#"{{"fill": {{"box": {{"min_m": [0, 0, 0], "max_m": [1, 1, 1]}}}}, "size": {size},
+                "material": "g" {more}}}"#
+        )
+    };
+    let tiny = r#"{"mono": {"diameter_m": 1e-300}}"#;
+    let cases: Vec<(String, Option<usize>)> = vec![
+        (scenario_with(&box_fill(tiny, ""), ""), None),
+        (
+            scenario_with(&box_fill(tiny, r#", "count": 5"#), ""),
+            Some(5),
+        ),
+        (
+            scenario_with(&box_fill(tiny, r#", "count": 18446744073709551615"#), ""),
+            None,
+        ),
+        (
+            scenario_with(&box_fill(tiny, r#", "spacing_m": 1e300"#), ""),
+            Some(1),
+        ),
+        (
+            scenario_with(
+                &box_fill(
+                    r#"{"mono": {"diameter_m": 0.01}}"#,
+                    r#", "arrangement": "random", "count": 10000000"#,
+                ),
+                "",
+            ),
+            None,
+        ),
+        (
+            scenario_with(
+                r#"{"fill": {"cylinder": {"base_m": [0, 0, 0], "axis": [1, 1, 0],
+                                          "radius_m": 1e300, "height_m": 1e300}},
+                    "size": {"mono": {"diameter_m": 1e-3}}, "count": 3, "material": "g"}"#,
+                "",
+            ),
+            None, // float precision makes such a lattice overlap itself: an error, not a panic
+        ),
+        (
+            scenario_with(
+                r#"{"explicit": [{"position_m": [1e300, -1e300, 1e300], "diameter_m": 1e300},
+                                 {"position_m": [-1e300, 1e300, -1e300], "diameter_m": 1e-300}],
+                    "material": "g"}"#,
+                "",
+            ),
+            None,
+        ),
+        (
+            scenario_with(
+                &box_fill(tiny, r#", "count": 2"#),
+                r#""gravity_m_s2": [1e308, 1e308, 1e308],"#,
+            ),
+            None,
+        ),
+        (
+            scenario_with(
+                &box_fill(
+                    r#"{"discrete": {"diameters_m": [1e-300, 0.01], "fractions": [1, 0],
+                                     "by": "mass"}}"#,
+                    r#", "count": 4"#,
+                ),
+                "",
+            ),
+            Some(4),
+        ),
+    ];
+    for (k, (text, grains)) in cases.iter().enumerate() {
+        let start = Instant::now();
+        let result = catch_unwind(|| load_str(text, Path::new("extreme.json")));
+        let took = start.elapsed();
+        let result = result.unwrap_or_else(|_| panic!("case {k} panicked:\n{text}"));
+        assert!(took < Duration::from_secs(5), "case {k} took {took:?}");
+        match (grains, result) {
+            (Some(n), Ok(model)) => assert_eq!(model.grains.len(), *n, "case {k}"),
+            (Some(_), Err(e)) => panic!("case {k} should load: {e}"),
+            (None, Ok(model)) => assert!(!model.grains.is_empty(), "case {k}"),
+            (None, Err(e)) => println!("case {k}: {e}"),
+        }
+    }
 }

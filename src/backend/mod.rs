@@ -1,6 +1,7 @@
 //! Backends: how contacts are found. The integrator and the contact laws are the same code
 //! for every backend, so comparing backends isolates contact detection.
 
+pub mod kernel;
 pub mod rapier;
 
 use crate::dynamics::{GrainState, Interactions};

@@ -1,9 +1,13 @@
-//! Force evaluation of one contact, given its geometry: builds the kinematics, calls the
-//! pair's law, and adds the forces and torques to both bodies. Both backends call this;
-//! they differ only in how they find the contacts.
+//! Force evaluation of one contact, given its geometry. Both backends call this; they
+//! differ only in how they find the contacts and where the contact histories live.
+//!
+//! The evaluation is split into pure functions (geometry → kinematics → law → forces on
+//! both bodies, [`grain_pair`], [`wall_contact`]), which a parallel backend calls from
+//! many threads, and [`Interactions`], which applies them one by one with the histories
+//! in a [`ContactTable`] (the Rapier backend).
 
 use super::GrainState;
-use crate::contact::{ContactKey, ContactOutput, ContactTable, Kinematics, PairGeometry, PairLaw, PairTable};
+use crate::contact::{ContactKey, ContactOutput, ContactState, ContactTable, Kinematics, PairGeometry, PairLaw, PairTable};
 use crate::math::Vec3;
 
 /// Counters of one force evaluation.
@@ -15,6 +19,17 @@ pub struct StepStats {
     pub wall_contacts: usize,
     /// Largest overlap divided by the smaller diameter of the pair.
     pub max_overlap_over_d: f64,
+}
+
+impl StepStats {
+    /// Merge the counters of two parts of an evaluation (order-independent).
+    pub fn merge(self, o: StepStats) -> StepStats {
+        StepStats {
+            grain_contacts: self.grain_contacts + o.grain_contacts,
+            wall_contacts: self.wall_contacts + o.wall_contacts,
+            max_overlap_over_d: self.max_overlap_over_d.max(o.max_overlap_over_d),
+        }
+    }
 }
 
 /// Geometry of one grain–wall contact.
@@ -32,12 +47,175 @@ pub struct WallContact {
     pub wall_velocity: Vec3,
 }
 
-/// The contact laws and histories of a world.
+/// A touching grain pair, ready for its law.
+#[derive(Clone, Copy, Debug)]
+pub struct GrainPair {
+    /// Kinematics at the contact.
+    pub kin: Kinematics,
+    /// Effective quantities.
+    pub geo: PairGeometry,
+    /// Lever arms from the centres of i and j to the contact point (m).
+    pub arms: (f64, f64),
+    /// Overlap over the smaller diameter.
+    pub overlap_over_d: f64,
+}
+
+/// What a grain pair contact does to both grains.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairForces {
+    /// Force on i (N); j gets −force_i.
+    pub force_i: Vec3,
+    /// Torque on i (N m).
+    pub torque_i: Vec3,
+    /// Torque on j (N m).
+    pub torque_j: Vec3,
+    /// Impulse correction on i (N s); j gets the opposite.
+    pub impulse_i: Vec3,
+}
+
+/// What a wall contact does to its grain.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GrainForces {
+    /// Force (N).
+    pub force: Vec3,
+    /// Torque (N m).
+    pub torque: Vec3,
+    /// Impulse correction (N s).
+    pub impulse: Vec3,
+}
+
+/// The contact of grains i and j, if they overlap.
+#[inline]
+pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPair> {
+    let d = s.x[j] - s.x[i];
+    let (ri, rj) = (s.radius[i], s.radius[j]);
+    let dist2 = d.length_squared();
+    let rsum = ri + rj;
+    if dist2 >= rsum * rsum || dist2 == 0.0 {
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let n = d / dist;
+    let overlap = rsum - dist;
+    let (ai, aj) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
+    let rel = |vi: Vec3, wi: Vec3, vj: Vec3, wj: Vec3| (vi + wi.cross(ai * n)) - (vj + wj.cross(-aj * n));
+    let v_rel = rel(s.v_pred[i], s.w_pred[i], s.v_pred[j], s.w_pred[j]);
+    let v_half = rel(s.v[i], s.w[i], s.v[j], s.w[j]);
+    let vn = v_rel.dot(n);
+    let kin = Kinematics {
+        overlap,
+        overlap_rate: vn,
+        normal: n,
+        v_t: v_rel - vn * n,
+        dxi_t: (v_half - v_half.dot(n) * n) * dt,
+        w_rel: s.w_pred[i] - s.w_pred[j],
+        dtheta: (s.w[i] - s.w[j]) * dt,
+        grain_speed: s.v_pred[i].length().max(s.v_pred[j].length()),
+    };
+    let (mi, mj) = (s.mass[i], s.mass[j]);
+    let geo = PairGeometry {
+        r_eff: ri * rj / rsum,
+        m_eff: mi * mj / (mi + mj),
+        i_roll: 1.0 / (1.0 / (s.inertia[i] + mi * ri * ri) + 1.0 / (s.inertia[j] + mj * rj * rj)),
+    };
+    Some(GrainPair { kin, geo, arms: (ai, aj), overlap_over_d: overlap / (2.0 * ri.min(rj)) })
+}
+
+/// Evaluate a touching grain pair with its law and history (`new`: the contact started in
+/// this step); `correct`: apply the edge-impulse correction.
+#[inline]
+pub fn evaluate_pair(c: &GrainPair, law: &PairLaw, state: &mut ContactState, new: bool, dt: f64, correct: bool) -> PairForces {
+    let out = law.evaluate(&c.geo, &c.kin, state);
+    let n = c.kin.normal;
+    let dj = if correct { edge_impulse(law, &out, &c.kin, new, dt) } else { 0.0 };
+    PairForces {
+        force_i: out.force_on_i(n),
+        torque_i: (c.arms.0 * n).cross(out.ft) + out.m_roll,
+        torque_j: (c.arms.1 * n).cross(out.ft) - out.m_roll,
+        impulse_i: -dj * n,
+    }
+}
+
+/// A grain touching a wall, ready for its law.
+#[derive(Clone, Copy, Debug)]
+pub struct WallPair {
+    /// Kinematics at the contact.
+    pub kin: Kinematics,
+    /// Effective quantities (the grain's own).
+    pub geo: PairGeometry,
+    /// Lever arm from the grain centre to the contact point (m).
+    pub arm: f64,
+}
+
+/// Kinematics of grain i against a wall contact, and its effective quantities and arm.
+#[inline]
+pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallPair {
+    let (n, overlap, wall_velocity) = (c.normal, c.overlap, c.wall_velocity);
+    let r = s.radius[i];
+    let a = r - overlap;
+    let v_rel = s.v_pred[i] + s.w_pred[i].cross(a * n) - wall_velocity;
+    let v_half = s.v[i] + s.w[i].cross(a * n) - wall_velocity;
+    let vn = v_rel.dot(n);
+    let kin = Kinematics {
+        overlap,
+        overlap_rate: vn,
+        normal: n,
+        v_t: v_rel - vn * n,
+        dxi_t: (v_half - v_half.dot(n) * n) * dt,
+        w_rel: s.w_pred[i],
+        dtheta: s.w[i] * dt,
+        grain_speed: s.v_pred[i].length(),
+    };
+    let m = s.mass[i];
+    WallPair { kin, geo: PairGeometry { r_eff: r, m_eff: m, i_roll: s.inertia[i] + m * r * r }, arm: a }
+}
+
+/// Evaluate a wall contact of grain i with its law and history.
+#[inline]
+pub fn evaluate_wall(c: &WallPair, law: &PairLaw, state: &mut ContactState, new: bool, dt: f64, correct: bool) -> GrainForces {
+    let out = law.evaluate(&c.geo, &c.kin, state);
+    let n = c.kin.normal;
+    let dj = if correct { edge_impulse(law, &out, &c.kin, new, dt) } else { 0.0 };
+    GrainForces { force: out.force_on_i(n), torque: (c.arm * n).cross(out.ft) + out.m_roll, impulse: -dj * n }
+}
+
+/// Impulse correction (N s, along the normal, > 0 repulsive) for a contact that starts
+/// or ends inside a step.
+///
+/// Velocity Verlet gives the force at t_{n+1} a weight ½dt in the step before it, as if
+/// it had acted since t_{n+1} − ½dt. A contact that began at t₀ = t_{n+1} − τ, with its
+/// force growing as (t − t₀)^p, received ∫F dt = F τ/(p+1) instead. With a dashpot
+/// (p = 0: the force jumps to c δ̇ at first touch) this phase error is first order in
+/// dt and shifts e by up to several percent at t_c/dt = 50; correcting it leaves the
+/// scheme second order. The same applies at the end of contact when an unclamped
+/// dashpot force jumps to zero at δ = 0; a clamped one ends with F → 0 continuously.
+/// Only the viscous part is corrected: the elastic part is continuous at δ = 0, where
+/// Verlet's error is already second order (and correcting it would spoil the
+/// symplectic energy behaviour of elastic impacts). τ from the current δ and δ̇.
+#[inline]
+fn edge_impulse(law: &PairLaw, out: &ContactOutput, k: &Kinematics, new: bool, dt: f64) -> f64 {
+    if out.fn_viscous == 0.0 {
+        return 0.0;
+    }
+    let pv = law.normal.onset_exponents().1;
+    let weight = |tau: f64| out.fn_viscous * (tau / (pv + 1.0) - 0.5 * dt);
+    let mut dj = 0.0;
+    if new && k.overlap_rate > 0.0 {
+        dj += weight((k.overlap / k.overlap_rate).min(dt));
+    }
+    let ends_now = k.overlap_rate < 0.0 && k.overlap + k.overlap_rate * dt <= 0.0;
+    if ends_now && !law.clamp {
+        dj += weight((k.overlap / -k.overlap_rate).min(dt));
+    }
+    dj
+}
+
+/// The contact laws and histories of a world, applied one contact at a time.
 #[derive(Clone, Debug)]
 pub struct Interactions {
     /// Pair laws by material.
     pub laws: PairTable,
-    /// Per-contact histories.
+    /// Per-contact histories (used by backends that keep them in a table).
     pub history: ContactTable,
     /// Wall materials, by wall index.
     pub wall_material: Vec<u16>,
@@ -68,85 +246,18 @@ impl Interactions {
     /// Contact between grains `i` and `j` if they overlap.
     #[inline]
     pub fn grain_grain(&mut self, s: &mut GrainState, i: usize, j: usize) {
-        let d = s.x[j] - s.x[i];
-        let (ri, rj) = (s.radius[i], s.radius[j]);
-        let dist2 = d.length_squared();
-        let rsum = ri + rj;
-        if dist2 >= rsum * rsum || dist2 == 0.0 {
-            return;
-        }
-        let dist = dist2.sqrt();
-        let n = d / dist;
-        let overlap = rsum - dist;
-        let (ai, aj) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
-        let rel = |vi: Vec3, wi: Vec3, vj: Vec3, wj: Vec3| (vi + wi.cross(ai * n)) - (vj + wj.cross(-aj * n));
-        let v_rel = rel(s.v_pred[i], s.w_pred[i], s.v_pred[j], s.w_pred[j]);
-        let v_half = rel(s.v[i], s.w[i], s.v[j], s.w[j]);
-        let vn = v_rel.dot(n);
-        let kin = Kinematics {
-            overlap,
-            overlap_rate: vn,
-            normal: n,
-            v_t: v_rel - vn * n,
-            dxi_t: (v_half - v_half.dot(n) * n) * self.dt,
-            w_rel: s.w_pred[i] - s.w_pred[j],
-            dtheta: (s.w[i] - s.w[j]) * self.dt,
-            grain_speed: s.v_pred[i].length().max(s.v_pred[j].length()),
-        };
-        let (mi, mj) = (s.mass[i], s.mass[j]);
-        let geo = PairGeometry {
-            r_eff: ri * rj / rsum,
-            m_eff: mi * mj / (mi + mj),
-            i_roll: 1.0 / (1.0 / (s.inertia[i] + mi * ri * ri) + 1.0 / (s.inertia[j] + mj * rj * rj)),
-        };
+        let Some(c) = grain_pair(s, i, j, self.dt) else { return };
         let law = self.laws.get(s.material[i], s.material[j]);
         let (state, new) = self.history.touch(ContactKey::grains(i as u32, j as u32));
-        let out = law.evaluate(&geo, &kin, state);
-        let dj = self.edge_impulse(law, &out, &kin, new) * n;
-        s.impulse[i] -= dj;
-        s.impulse[j] += dj;
-        let f = out.force_on_i(n);
-        s.f[i] += f;
-        s.f[j] -= f;
-        s.t[i] += (ai * n).cross(out.ft) + out.m_roll;
-        s.t[j] += (aj * n).cross(out.ft) - out.m_roll;
+        let p = evaluate_pair(&c, law, state, new, self.dt, self.correct_edges);
+        s.f[i] += p.force_i;
+        s.f[j] -= p.force_i;
+        s.t[i] += p.torque_i;
+        s.t[j] += p.torque_j;
+        s.impulse[i] += p.impulse_i;
+        s.impulse[j] -= p.impulse_i;
         self.stats.grain_contacts += 1;
-        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(overlap / (2.0 * ri.min(rj)));
-    }
-
-    /// Impulse correction (N s, along the normal, > 0 repulsive) for a contact that starts
-    /// or ends inside a step.
-    ///
-    /// Velocity Verlet gives the force at t_{n+1} a weight ½dt in the step before it, as if
-    /// it had acted since t_{n+1} − ½dt. A contact that began at t₀ = t_{n+1} − τ, with its
-    /// force growing as (t − t₀)^p, received ∫F dt = F τ/(p+1) instead. With a dashpot
-    /// (p = 0: the force jumps to c δ̇ at first touch) this phase error is first order in
-    /// dt and shifts e by up to several percent at t_c/dt = 50; correcting it leaves the
-    /// scheme second order. The same applies at the end of contact when an unclamped
-    /// dashpot force jumps to zero at δ = 0; a clamped one ends with F → 0 continuously.
-    /// Only the viscous part is corrected: the elastic part is continuous at δ = 0, where
-    /// Verlet's error is already second order (and correcting it would spoil the
-    /// symplectic energy behaviour of elastic impacts). τ from the current δ and δ̇.
-    #[inline]
-    fn edge_impulse(&self, law: &PairLaw, out: &ContactOutput, k: &Kinematics, new: bool) -> f64 {
-        if !self.correct_edges {
-            return 0.0;
-        }
-        let dt = self.dt;
-        if out.fn_viscous == 0.0 {
-            return 0.0;
-        }
-        let pv = law.normal.onset_exponents().1;
-        let weight = |tau: f64| out.fn_viscous * (tau / (pv + 1.0) - 0.5 * dt);
-        let mut dj = 0.0;
-        if new && k.overlap_rate > 0.0 {
-            dj += weight((k.overlap / k.overlap_rate).min(dt));
-        }
-        let ends_now = k.overlap_rate < 0.0 && k.overlap + k.overlap_rate * dt <= 0.0;
-        if ends_now && !law.clamp {
-            dj += weight((k.overlap / -k.overlap_rate).min(dt));
-        }
-        dj
+        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(c.overlap_over_d);
     }
 
     /// Contact of grain `i` with a wall.
@@ -160,33 +271,16 @@ impl Interactions {
     /// triangles of a mesh).
     #[inline]
     pub fn grain_wall_inherit(&mut self, s: &mut GrainState, i: usize, c: &WallContact, neighbours: &[u32]) {
-        let (n, overlap, wall_velocity) = (c.normal, c.overlap, c.wall_velocity);
-        let r = s.radius[i];
-        let a = r - overlap;
-        let v_rel = s.v_pred[i] + s.w_pred[i].cross(a * n) - wall_velocity;
-        let v_half = s.v[i] + s.w[i].cross(a * n) - wall_velocity;
-        let vn = v_rel.dot(n);
-        let kin = Kinematics {
-            overlap,
-            overlap_rate: vn,
-            normal: n,
-            v_t: v_rel - vn * n,
-            dxi_t: (v_half - v_half.dot(n) * n) * self.dt,
-            w_rel: s.w_pred[i],
-            dtheta: s.w[i] * self.dt,
-            grain_speed: s.v_pred[i].length(),
-        };
-        let m = s.mass[i];
-        let geo = PairGeometry { r_eff: r, m_eff: m, i_roll: s.inertia[i] + m * r * r };
+        let w = wall_contact(s, i, c, self.dt);
         let law = self.laws.get(s.material[i], self.wall_material[c.wall]);
         let key = ContactKey::wall(i as u32, c.wall as u32, c.sub);
         let preds = neighbours.iter().map(|&t| ContactKey::wall(i as u32, c.wall as u32, t));
         let (state, new) = self.history.touch_or_inherit(key, preds);
-        let out = law.evaluate(&geo, &kin, state);
-        s.impulse[i] -= self.edge_impulse(law, &out, &kin, new) * n;
-        s.f[i] += out.force_on_i(n);
-        s.t[i] += (a * n).cross(out.ft) + out.m_roll;
+        let g = evaluate_wall(&w, law, state, new, self.dt, self.correct_edges);
+        s.f[i] += g.force;
+        s.t[i] += g.torque;
+        s.impulse[i] += g.impulse;
         self.stats.wall_contacts += 1;
-        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(overlap / (2.0 * r));
+        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(c.overlap / (2.0 * s.radius[i]));
     }
 }

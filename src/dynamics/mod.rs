@@ -7,5 +7,5 @@ pub mod state;
 pub mod timestep;
 
 pub use integrator::VelocityVerlet;
-pub use interact::{Interactions, StepStats, WallContact};
+pub use interact::{evaluate_pair, evaluate_wall, grain_pair, wall_contact, GrainForces, GrainPair, Interactions, PairForces, StepStats, WallContact, WallPair};
 pub use state::GrainState;

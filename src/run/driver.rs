@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::guard::{self, Instability};
 use super::timestep::{self, TimeStep, UnstableTimeStep};
 use super::Simulation;
+use crate::backend::kernel::{KernelBackend, KernelOptions};
 use crate::backend::rapier::RapierBackend;
 use crate::backend::Backend;
 use crate::contact::PairTable;
@@ -19,6 +20,8 @@ use crate::output::{write_atomic, write_particles, OutputError, SummaryRow, Summ
 pub enum BackendKind {
     /// Rapier broad phase with our contact geometry and laws.
     Rapier,
+    /// The in-house reference kernel (cell list + Verlet skin, rayon).
+    Kernel,
 }
 
 /// How to run.
@@ -36,6 +39,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// The scenario file, recorded in run.json.
     pub scenario_path: Option<PathBuf>,
+    /// Worker threads of the kernel backend (None: all cores).
+    pub threads: Option<usize>,
 }
 
 /// Why a run could not be done.
@@ -70,9 +75,11 @@ pub struct RunReport {
     pub ke_final_j: f64,
 }
 
-fn make_backend(kind: BackendKind, model: &Model) -> Box<dyn Backend> {
+/// The backend of `kind` for `model`.
+pub fn make_backend(kind: BackendKind, model: &Model, threads: Option<usize>) -> Box<dyn Backend> {
     match kind {
         BackendKind::Rapier => Box::new(RapierBackend::new(model)),
+        BackendKind::Kernel => Box::new(KernelBackend::new(model, KernelOptions { threads, skin_m: None })),
     }
 }
 
@@ -93,7 +100,7 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
     write_run_json(model, opts, &dt, None)?;
 
     let started = Instant::now();
-    let mut sim = Simulation::new(model, make_backend(opts.backend, model), dt.dt_s);
+    let mut sim = Simulation::new(model, make_backend(opts.backend, model, opts.threads), dt.dt_s);
     let mut summary = SummaryWriter::create(&dir.join("summary.csv"))?;
     let bar = progress_bar(opts.progress, steps);
     let mut frame = 0usize;

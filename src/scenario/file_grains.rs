@@ -62,6 +62,10 @@ pub enum Arrangement {
     Lattice,
     /// Non-overlapping random sequential insertion of `count` grains, uniform in the region,
     /// largest grains first (so grain ids of a random fill are ordered by decreasing size).
+    /// It gives up after 1000 × `count` attempts, or earlier once its acceptance rate shows
+    /// that the remaining grains cannot fit within that budget. Random insertion reaches a
+    /// solid fraction of about 0.35 for equal spheres; use the lattice (and settle) for
+    /// denser packings.
     Random,
 }
 

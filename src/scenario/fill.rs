@@ -1,11 +1,12 @@
-//! Grain creation for fill sources: simple cubic lattices, random sequential insertion,
-//! size distributions, species rules, and the cell grid used for every overlap check.
+//! Grain positions of fill sources: simple cubic lattices and random sequential insertion
+//! (sizes and species are drawn in `draws`, overlaps found with `grid`).
 
 use crate::math::{Rng, Vec3};
 
+pub(crate) use super::draws::{SizeDist, SpeciesRule, assign_species, mass_to_number_fractions};
 use super::grid::CellGrid;
 #[cfg(test)]
-use super::grid::first_overlap;
+use super::{draws::exact_labels, grid::first_overlap};
 
 /// Most grains a scenario may hold in total (memory and setup time stay reasonable).
 pub const MAX_GRAINS: usize = 10_000_000;
@@ -19,6 +20,9 @@ const RANDOM_MAX_FRACTION: f64 = 0.64;
 
 /// Attempts per requested grain before random insertion gives up.
 const ATTEMPTS_PER_GRAIN: u64 = 1000;
+
+/// Attempts over which random insertion measures its acceptance rate.
+const RATE_WINDOW: u64 = 20_000;
 
 /// A validated fill region.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +39,23 @@ pub(crate) enum Region {
 }
 
 impl Region {
+    /// A box holding the region.
+    fn bounds(&self) -> (Vec3, Vec3) {
+        match self {
+            Region::Cuboid { min, max } => (*min, *max),
+            Region::Cylinder {
+                base,
+                axis,
+                radius,
+                height,
+            } => {
+                let top = *base + *axis * *height;
+                let reach = Vec3::splat(*radius);
+                (base.min(top) - reach, base.max(top) + reach)
+            }
+        }
+    }
+
     fn volume(&self) -> f64 {
         match self {
             Region::Cuboid { min, max } => (*max - *min).element_product(),
@@ -42,137 +63,6 @@ impl Region {
                 std::f64::consts::PI * radius * radius * height
             }
         }
-    }
-}
-
-/// A validated size distribution (diameters, m).
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum SizeDist {
-    /// One diameter.
-    Mono(f64),
-    /// Uniform by number in `[min, max]`.
-    Uniform { min: f64, max: f64 },
-    /// Diameters with number fractions summing to 1.
-    Discrete {
-        diameters: Vec<f64>,
-        number_fractions: Vec<f64>,
-    },
-}
-
-impl SizeDist {
-    /// Largest diameter (m).
-    pub(crate) fn max_diameter(&self) -> f64 {
-        match self {
-            SizeDist::Mono(d) => *d,
-            SizeDist::Uniform { max, .. } => *max,
-            SizeDist::Discrete {
-                diameters,
-                number_fractions,
-            } => diameters
-                .iter()
-                .zip(number_fractions)
-                .filter(|(_, f)| **f > 0.0)
-                .map(|(d, _)| *d)
-                .fold(0.0, f64::max),
-        }
-    }
-
-    /// `n` diameters: drawn for a uniform law, exact shuffled counts for a discrete one.
-    pub(crate) fn sample(&self, n: usize, rng: &mut Rng) -> Vec<f64> {
-        match self {
-            SizeDist::Mono(d) => vec![*d; n],
-            SizeDist::Uniform { min, max } => (0..n).map(|_| rng.range(*min, *max)).collect(),
-            SizeDist::Discrete {
-                diameters,
-                number_fractions,
-            } => {
-                let labels = exact_labels(number_fractions, n, rng);
-                labels.into_iter().map(|k| diameters[k]).collect()
-            }
-        }
-    }
-}
-
-/// Number fractions from mass fractions of spheres of equal density: f_i ∝ m_i / d_i³.
-pub(crate) fn mass_to_number_fractions(diameters: &[f64], mass_fractions: &[f64]) -> Vec<f64> {
-    let raw: Vec<f64> = diameters
-        .iter()
-        .zip(mass_fractions)
-        .map(|(d, m)| m / d.powi(3))
-        .collect();
-    let total: f64 = raw.iter().sum();
-    if total > 0.0 && total.is_finite() {
-        raw.iter().map(|f| f / total).collect()
-    } else {
-        raw
-    }
-}
-
-/// `n` labels `0..fractions.len()` in exact proportion (largest remainder), shuffled.
-pub(crate) fn exact_labels(fractions: &[f64], n: usize, rng: &mut Rng) -> Vec<usize> {
-    let total: f64 = fractions.iter().sum();
-    let want: Vec<f64> = fractions.iter().map(|f| f / total * n as f64).collect();
-    let mut counts: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
-    let mut order: Vec<usize> = (0..fractions.len()).collect();
-    order.sort_by(|&a, &b| (want[b] - want[b].floor()).total_cmp(&(want[a] - want[a].floor())));
-    let missing = n.saturating_sub(counts.iter().sum());
-    for &k in order.iter().cycle().take(missing) {
-        counts[k] += 1;
-    }
-    let mut labels: Vec<usize> = counts
-        .iter()
-        .enumerate()
-        .flat_map(|(k, &c)| std::iter::repeat_n(k, c))
-        .collect();
-    labels.truncate(n);
-    shuffle(&mut labels, rng);
-    labels
-}
-
-/// Fisher–Yates shuffle with the crate's seeded generator.
-pub(crate) fn shuffle<T>(items: &mut [T], rng: &mut Rng) {
-    for i in (1..items.len()).rev() {
-        let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
-        items.swap(i, j);
-    }
-}
-
-/// A validated species rule.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum SpeciesRule {
-    /// Every grain the same species.
-    Fixed(u16),
-    /// Species ids with fractions summing to 1 (exact counts, shuffled).
-    Fractions(Vec<(u16, f64)>),
-    /// By the centre coordinate along `axis`: `< at` → `below`, else `above`.
-    Split {
-        axis: usize,
-        at: f64,
-        below: u16,
-        above: u16,
-    },
-}
-
-/// The species of grains at `positions` under `rule`.
-pub(crate) fn assign_species(rule: &SpeciesRule, positions: &[Vec3], rng: &mut Rng) -> Vec<u16> {
-    match rule {
-        SpeciesRule::Fixed(s) => vec![*s; positions.len()],
-        SpeciesRule::Fractions(list) => {
-            let fractions: Vec<f64> = list.iter().map(|(_, f)| *f).collect();
-            exact_labels(&fractions, positions.len(), rng)
-                .into_iter()
-                .map(|k| list[k].0)
-                .collect()
-        }
-        SpeciesRule::Split {
-            axis,
-            at,
-            below,
-            above,
-        } => positions
-            .iter()
-            .map(|p| if p[*axis] < *at { *below } else { *above })
-            .collect(),
     }
 }
 
@@ -197,7 +87,7 @@ fn points_along(length: f64, margin: f64, spacing: f64) -> u64 {
     if free < -TOUCH_TOL * spacing.max(margin) {
         0
     } else {
-        (free.max(0.0) / spacing + TOUCH_TOL).floor() as u64 + 1
+        ((free.max(0.0) / spacing + TOUCH_TOL).floor() as u64).saturating_add(1)
     }
 }
 
@@ -325,24 +215,44 @@ pub(crate) fn random(
         return Err(FillError::TooDense { fraction, wanted });
     }
     let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d).collect();
-    let mut grid = CellGrid::new(d_max);
+    let (lo, hi) = region.bounds();
+    let mut grid = CellGrid::new(d_max, lo, hi);
     let mut positions: Vec<Vec3> = Vec::with_capacity(wanted);
     let mut budget = ATTEMPTS_PER_GRAIN.saturating_mul(wanted as u64);
     let frame = match region {
         Region::Cylinder { axis, .. } => axis.any_orthonormal_pair(),
         Region::Cuboid { .. } => (Vec3::X, Vec3::Y),
     };
+    // Acceptance only falls as grains are added, so once the recent acceptance rate says
+    // the remaining grains need more attempts than are left, insertion stops early.
+    let (mut window_tries, mut window_hits) = (0u64, 0u64);
     for (k, &r) in radii.iter().enumerate() {
         loop {
             if budget == 0 {
                 return Err(FillError::CouldPlaceOnly { placed: k, wanted });
             }
             budget -= 1;
+            window_tries += 1;
             let p = sample_in(region, frame, r, rng)
                 .ok_or(FillError::NothingFits { diameter: 2.0 * r })?;
-            if grid.overlapping(p, r, &positions, &radii).is_none() {
+            let free = !grid.any_overlap(p, r, &positions, &radii);
+            if free {
                 grid.insert(k as u32, p);
                 positions.push(p);
+                window_hits += 1;
+            }
+            if window_tries == RATE_WINDOW {
+                let rate_upper = (window_hits + 3) as f64 / RATE_WINDOW as f64;
+                let remaining = (wanted - positions.len()) as f64;
+                if remaining / rate_upper > budget as f64 {
+                    return Err(FillError::CouldPlaceOnly {
+                        placed: positions.len(),
+                        wanted,
+                    });
+                }
+                (window_tries, window_hits) = (0, 0);
+            }
+            if free {
                 break;
             }
         }

@@ -221,28 +221,9 @@ fn fill_source(
     let fill_err = |e: FillError| fill_error(cx, base, e);
     let (positions, diameters) = match src.arrangement.unwrap_or_default() {
         Arrangement::Lattice => {
-            let spacing = match src.spacing_m {
-                Some(s) => {
-                    let s = cx.positive(&format!("{base}.spacing_m"), s, "the spacing")?;
-                    if s < d_max * (1.0 - TOUCH_TOL) {
-                        return Err(cx.invalid(
-                            format!("{base}.spacing_m"),
-                            format!("= {} is smaller than the largest diameter {}, so neighbouring grains would overlap", num(s), num(d_max)),
-                            format!("use spacing_m ≥ {} (or leave it out for 1.01 × the largest diameter)", num(d_max)),
-                        ));
-                    }
-                    s
-                }
-                None => 1.01 * d_max,
-            };
-            let positions = fill::lattice(&region, spacing, 0.5 * d_max, count).map_err(|e| match e {
-                FillError::TooFewPoints { found, wanted } => cx.invalid(
-                    format!("{base}.count"),
-                    format!("= {wanted} but only {found} lattice points fit in {base}.fill at spacing_m = {}", num(spacing)),
-                    "enlarge the region, lower count or reduce spacing_m (not below the largest diameter)",
-                ),
-                e => fill_err(e),
-            })?;
+            let spacing = lattice_spacing(cx, base, src.spacing_m, d_max)?;
+            let positions = fill::lattice(&region, spacing, 0.5 * d_max, count)
+                .map_err(|e| lattice_error(cx, base, spacing, e))?;
             if already + positions.len() > MAX_GRAINS {
                 return Err(fill_err(FillError::TooManyPoints));
             }
@@ -281,6 +262,46 @@ fn fill_source(
         .collect())
 }
 
+/// The lattice spacing: as given (not below the largest diameter) or 1.01 × it.
+fn lattice_spacing(cx: &Ctx, base: &str, given: Option<f64>, d_max: f64) -> Result<f64> {
+    let Some(s) = given else {
+        return Ok(1.01 * d_max);
+    };
+    let field = format!("{base}.spacing_m");
+    let s = cx.positive(&field, s, "the spacing")?;
+    if s < d_max * (1.0 - TOUCH_TOL) {
+        return Err(cx.invalid(
+            field,
+            format!(
+                "= {} is smaller than the largest diameter {}, so neighbouring grains would \
+                 overlap",
+                num(s),
+                num(d_max)
+            ),
+            format!(
+                "use spacing_m ≥ {} (or leave it out for 1.01 × the largest diameter)",
+                num(d_max)
+            ),
+        ));
+    }
+    Ok(s)
+}
+
+/// A lattice failure; too few points is about `count`.
+fn lattice_error(cx: &Ctx, base: &str, spacing: f64, e: FillError) -> ScenarioError {
+    match e {
+        FillError::TooFewPoints { found, wanted } => cx.invalid(
+            format!("{base}.count"),
+            format!(
+                "= {wanted} but only {found} lattice points fit in {base}.fill at spacing_m = {}",
+                num(spacing)
+            ),
+            "enlarge the region, lower count or reduce spacing_m (not below the largest diameter)",
+        ),
+        e => fill_error(cx, base, e),
+    }
+}
+
 fn fill_error(cx: &Ctx, base: &str, e: FillError) -> ScenarioError {
     let field = format!("{base}.fill");
     let (problem, fix) = match e {
@@ -302,12 +323,12 @@ fn fill_error(cx: &Ctx, base: &str, e: FillError) -> ScenarioError {
         FillError::TooDense { fraction, wanted } => (
             if fraction >= 1.0 {
                 format!(
-                    "cannot hold {wanted} grains: their volume is {} times its volume",
-                    num(fraction)
+                    "cannot hold {wanted} grains: their volume is {fraction:.1} times its volume"
                 )
             } else {
                 format!(
-                    "cannot hold {wanted} grains: they would fill {:.0}% of its volume, more than random insertion can reach (about 35%)",
+                    "cannot hold {wanted} grains: they would fill {:.0}% of its volume, more \
+                     than random insertion can reach (about 35%)",
                     100.0 * fraction
                 )
             },

@@ -17,7 +17,11 @@ const DENSE_MAX_CELLS: usize = 1 << 24;
 const NONE: u32 = u32::MAX;
 
 enum Heads {
-    Dense { origin: Vec3, dims: [i64; 3], heads: Vec<u32> },
+    Dense {
+        origin: Vec3,
+        dims: [i64; 3],
+        heads: Vec<u32>,
+    },
     Sparse(FxHashMap<[i64; 3], u32>),
 }
 
@@ -34,17 +38,33 @@ impl CellGrid {
     /// An empty grid with cells of edge `cell` (m, the largest diameter to be stored) for
     /// centres in the box `[lo, hi]`.
     pub(crate) fn new(cell: f64, lo: Vec3, hi: Vec3) -> Self {
-        let cell = if cell > 0.0 && cell.is_finite() { cell } else { 1.0 };
+        let cell = if cell > 0.0 && cell.is_finite() {
+            cell
+        } else {
+            1.0
+        };
         let cells_along = |l: f64| (l / cell).floor() + 3.0;
         let extent = (hi - lo).max(Vec3::ZERO);
-        let count = extent.to_array().iter().map(|&l| cells_along(l)).product::<f64>();
+        let count = extent
+            .to_array()
+            .iter()
+            .map(|&l| cells_along(l))
+            .product::<f64>();
         let heads = if lo.is_finite() && hi.is_finite() && count <= DENSE_MAX_CELLS as f64 {
             let dims = extent.to_array().map(|l| cells_along(l) as i64);
-            Heads::Dense { origin: lo - Vec3::splat(cell), dims, heads: vec![NONE; count as usize] }
+            Heads::Dense {
+                origin: lo - Vec3::splat(cell),
+                dims,
+                heads: vec![NONE; count as usize],
+            }
         } else {
             Heads::Sparse(FxHashMap::default())
         };
-        CellGrid { cell, heads, entries: Vec::new() }
+        CellGrid {
+            cell,
+            heads,
+            entries: Vec::new(),
+        }
     }
 
     fn key(&self, p: Vec3) -> [i64; 3] {
@@ -85,13 +105,23 @@ impl CellGrid {
 
     /// The smallest stored id whose sphere overlaps the sphere (p, r), if any (touching is
     /// not overlapping). Spheres are looked up in `positions`/`radii` by id.
-    pub(crate) fn overlapping(&self, p: Vec3, r: f64, positions: &[Vec3], radii: &[f64]) -> Option<u32> {
+    pub(crate) fn overlapping(
+        &self,
+        p: Vec3,
+        r: f64,
+        positions: &[Vec3],
+        radii: &[f64],
+    ) -> Option<u32> {
         let [x, y, z] = self.key(p);
         let mut best: Option<u32> = None;
         for dz in -1..=1i64 {
             for dy in -1..=1i64 {
                 for dx in -1..=1i64 {
-                    let key = [x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)];
+                    let key = [
+                        x.saturating_add(dx),
+                        y.saturating_add(dy),
+                        z.saturating_add(dz),
+                    ];
                     let mut at = self.head(key);
                     while let Some(&(id, next)) = self.entries.get(at as usize) {
                         let (q, s) = (positions[id as usize], radii[id as usize]);
@@ -106,14 +136,60 @@ impl CellGrid {
         }
         best
     }
+
+    /// Whether any stored sphere overlaps the sphere (p, r) (touching is not overlapping).
+    pub(crate) fn any_overlap(&self, p: Vec3, r: f64, positions: &[Vec3], radii: &[f64]) -> bool {
+        let [x, y, z] = self.key(p);
+        // the centre cell first: that is where a collision is most likely
+        for (dx, dy, dz) in std::iter::once((0, 0, 0)).chain(NEIGHBOURS) {
+            let key = [
+                x.saturating_add(dx),
+                y.saturating_add(dy),
+                z.saturating_add(dz),
+            ];
+            let mut at = self.head(key);
+            while let Some(&(id, next)) = self.entries.get(at as usize) {
+                let (q, s) = (positions[id as usize], radii[id as usize]);
+                let reach = (r + s) * (1.0 - TOUCH_TOL);
+                if p.distance_squared(q) < reach * reach {
+                    return true;
+                }
+                at = next;
+            }
+        }
+        false
+    }
 }
+
+/// The 26 neighbours of a cell.
+const NEIGHBOURS: [(i64, i64, i64); 26] = {
+    let mut out = [(0, 0, 0); 26];
+    let mut n = 0;
+    let mut i = 0;
+    while i < 27 {
+        let d = (
+            (i % 3) as i64 - 1,
+            ((i / 3) % 3) as i64 - 1,
+            (i / 9) as i64 - 1,
+        );
+        if !(d.0 == 0 && d.1 == 0 && d.2 == 0) {
+            out[n] = d;
+            n += 1;
+        }
+        i += 1;
+    }
+    out
+};
 
 /// The first overlapping pair `(i, j)`, `i < j`: the smallest `j` that overlaps an earlier
 /// grain, with the smallest such `i`.
 pub(crate) fn first_overlap(positions: &[Vec3], radii: &[f64]) -> Option<(usize, usize)> {
     let d_max = radii.iter().copied().fold(0.0, f64::max) * 2.0;
     let lo = positions.iter().copied().fold(Vec3::INFINITY, Vec3::min);
-    let hi = positions.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
+    let hi = positions
+        .iter()
+        .copied()
+        .fold(Vec3::NEG_INFINITY, Vec3::max);
     let mut grid = CellGrid::new(d_max, lo, hi);
     for (j, (&p, &r)) in positions.iter().zip(radii).enumerate() {
         if let Some(i) = grid.overlapping(p, r, positions, radii) {

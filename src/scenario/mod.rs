@@ -9,6 +9,7 @@
 //!
 //! [`Model`]: crate::model::Model
 
+mod draws;
 pub mod file;
 mod file_choice;
 mod file_grains;

@@ -30,6 +30,15 @@ impl Origin {
         }
     }
 
+    /// "the grain" (explicit) or "grain K" (fill), for the start of a message.
+    fn who(self) -> String {
+        if self.explicit {
+            "the grain".to_string()
+        } else {
+            format!("grain {}", self.index)
+        }
+    }
+
     fn describe(self) -> String {
         if self.explicit {
             self.field()
@@ -51,8 +60,9 @@ pub(crate) fn check_grains(cx: &Ctx, set: &GrainSet, origins: &[Origin]) -> Resu
         return Err(cx.invalid(
             b.field(),
             format!(
-                "{} at {} overlaps {} at {}: their centres are {} m apart, less than the sum of their radii {} m",
-                if b.explicit { "the grain".to_string() } else { format!("grain {}", b.index) },
+                "{} at {} overlaps {} at {}: their centres are {} m apart, less than the sum of \
+                 their radii {} m",
+                b.who(),
                 vec(set.position[j].to_array()),
                 a.describe(),
                 vec(set.position[i].to_array()),
@@ -121,15 +131,16 @@ pub(crate) fn check_walls(
             };
             if let Some(why) = bad {
                 let o = origins[g];
-                let who = if o.explicit {
-                    "the grain".to_string()
-                } else {
-                    format!("grain {}", o.index)
-                };
                 return Err(cx.invalid(
                     o.field(),
-                    format!("{who} at {} overlaps or lies outside wall \"{}\": {why}", vec(p.to_array()), w.name),
-                    "move the grains (or the fill region) inside the walls, at least one radius away",
+                    format!(
+                        "{} at {} overlaps or lies outside wall \"{}\": {why}",
+                        o.who(),
+                        vec(p.to_array()),
+                        w.name
+                    ),
+                    "move the grains (or the fill region) inside the walls, at least one radius \
+                     away",
                 ));
             }
         }

@@ -64,7 +64,8 @@ pub(crate) fn run_control(
     })
 }
 
-/// max(largest surface speed, √(2 |g| h), 0.1) — see `RunSpec::expected_speed_m_s`.
+/// max(√(v² + 2 |g| h), 0.1) with v the largest surface speed — see
+/// `RunSpec::expected_speed_m_s`.
 fn default_expected_speed(gravity: Vec3, grains: &GrainSet, walls: &[Wall]) -> f64 {
     let surface = (0..grains.len())
         .map(|i| {
@@ -85,7 +86,7 @@ fn default_expected_speed(gravity: Vec3, grains: &GrainSet, walls: &[Wall]) -> f
             .fold(f64::NEG_INFINITY, f64::max);
         drop = (bottom - top + d_max).max(floor - top);
     }
-    surface.max((2.0 * g * drop).sqrt()).max(0.1)
+    (surface * surface + 2.0 * g * drop).sqrt().max(0.1)
 }
 
 /// Depth along `down` of a wall grains can fall onto: a plane facing up, a cylinder bottom

@@ -157,6 +157,13 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
         ),
     };
     let gravity = Vec3::from_array(file.gravity_m_s2);
+    if !gravity.length().is_finite() {
+        return Err(cx.invalid(
+            "gravity_m_s2",
+            format!("= {} is too large", vec(file.gravity_m_s2)),
+            "give the acceleration in m/s², e.g. [0, 0, -9.81]",
+        ));
+    }
     let materials = materials(&cx, &file.materials)?;
     let pairs = pairs(&cx, &materials, &file.pairs)?;
     let laws = laws::laws(&cx, &file.contact)?;
@@ -263,8 +270,16 @@ fn coefficients(cx: &Ctx, base: &str, e: f64, mu_s: f64, mu_d: f64, mu_r: f64) -
     if mu_d > mu_s {
         return Err(cx.invalid(
             format!("{base}mu_dynamic"),
-            format!("= {} is larger than mu_static = {}: sliding friction cannot exceed static friction", num(mu_d), num(mu_s)),
-            format!("swap the two values or lower mu_dynamic to at most {}", num(mu_s)),
+            format!(
+                "= {} is larger than mu_static = {}: sliding friction cannot exceed static \
+                 friction",
+                num(mu_d),
+                num(mu_s)
+            ),
+            format!(
+                "swap the two values or lower mu_dynamic to at most {}",
+                num(mu_s)
+            ),
         ));
     }
     Ok(())

@@ -54,7 +54,8 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
             return Err(cx.invalid(
                 base,
                 problem,
-                "give exactly one of \"plane\", \"box\", \"cylinder\" or \"mesh\" (use one wall per shape)",
+                "give exactly one of \"plane\", \"box\", \"cylinder\" or \"mesh\" (use one \
+                 wall per shape)",
             ));
         }
         let mut add = |name: String, shape: WallShape| {

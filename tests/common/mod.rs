@@ -82,3 +82,53 @@ pub fn rapier_sim(m: &Model, dt: f64) -> Simulation {
 pub fn sphere_mass(r: f64, rho: f64) -> f64 {
     rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
 }
+
+/// A kernel-backed simulation of the model at time step dt with `threads` workers.
+pub fn kernel_sim(m: &Model, dt: f64, threads: usize) -> Simulation {
+    use mixdem::backend::kernel::{KernelBackend, KernelOptions};
+    let opts = KernelOptions { threads: Some(threads), skin_m: None };
+    Simulation::new(m, Box::new(KernelBackend::new(m, opts)), dt)
+}
+
+/// Grains of diameter `d` on a jittered lattice of n×n×layers in a box with a floor and
+/// four side planes, random initial velocities of up to `v` (seeded): a small bed for
+/// backend comparisons. Glass-like Hertz–Mindlin grains with friction.
+pub fn small_bed(n: usize, layers: usize, d: f64, v: f64, seed: u64) -> Model {
+    use mixdem::math::Rng;
+    let mut rng = Rng::new(seed);
+    let mut g = GrainSet::default();
+    let spacing = 1.1 * d;
+    let side = n as f64 * spacing;
+    for k in 0..layers {
+        for j in 0..n {
+            for i in 0..n {
+                let p = Vec3::new(
+                    (i as f64 + 0.5) * spacing + rng.range(-0.02, 0.02) * d,
+                    (j as f64 + 0.5) * spacing + rng.range(-0.02, 0.02) * d,
+                    (k as f64 + 0.5) * spacing,
+                );
+                let vel = Vec3::new(rng.range(-v, v), rng.range(-v, v), rng.range(-v, v));
+                g.push(0.5 * d * rng.range(0.9, 1.0), 0, 0, p, vel);
+            }
+        }
+    }
+    let walls = vec![
+        plane(Vec3::ZERO, Vec3::Z, 1),
+        plane(Vec3::ZERO, Vec3::X, 1),
+        plane(Vec3::ZERO, Vec3::Y, 1),
+        plane(Vec3::new(side, 0.0, 0.0), -Vec3::X, 1),
+        plane(Vec3::new(0.0, side, 0.0), -Vec3::Y, 1),
+    ];
+    let mats = vec![
+        material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
+    ];
+    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81))
+}
+
+/// Stable time step of a model (the automatic choice).
+pub fn auto_dt(m: &Model) -> f64 {
+    let laws = mixdem::contact::PairTable::new(m);
+    0.2 * mixdem::dynamics::timestep::limits(m, &laws).min()
+}

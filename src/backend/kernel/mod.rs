@@ -1,0 +1,176 @@
+//! The reference kernel: an independent soft-sphere engine with no Rapier in it.
+//!
+//! Contacts come from a Verlet neighbour list over a linked-cell grid (`neighbours.rs`,
+//! `cells.rs`) and from the walls (`walls.rs`: planes, cylinders, triangle meshes with
+//! their own candidate grid). The contact laws and the integrator are the same code as in
+//! the Rapier backend (`dynamics::interact`), so comparing the two isolates contact
+//! detection.
+//!
+//! The force loop runs on rayon: each listed pair is evaluated independently into its own
+//! entry (which also holds its history), each grain's wall contacts into its own slot, and
+//! each grain then sums its entries in a fixed order. No floating-point sum depends on how
+//! the work was split, so results are bit-identical for any number of threads.
+
+mod cells;
+mod neighbours;
+mod walls;
+
+pub use cells::CellGrid;
+pub use neighbours::NeighbourList;
+
+use rayon::prelude::*;
+
+use crate::backend::Backend;
+use crate::contact::ContactState;
+use crate::dynamics::{evaluate_pair, grain_pair, GrainForces, GrainState, Interactions, PairForces, StepStats};
+use crate::math::Vec3;
+use crate::model::Model;
+use walls::{build_walls, KernelWall, Scratch, WallPass, WallSlot};
+
+/// Settings of the kernel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KernelOptions {
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Neighbour-list skin (m); None: [`default_skin`].
+    pub skin_m: Option<f64>,
+}
+
+/// Default skin: 0.2 × the largest grain diameter. A thicker skin lists more pairs that
+/// are not touching; a thinner one rebuilds more often (every ~skin/(2 v dt) steps).
+pub fn default_skin(model: &Model) -> f64 {
+    0.4 * model.grains.radius.iter().copied().fold(0.0, f64::max)
+}
+
+/// The kernel backend.
+pub struct KernelBackend {
+    list: NeighbourList,
+    walls: Vec<KernelWall>,
+    wall_slots: Vec<Vec<WallSlot>>,
+    wall_out: Vec<(GrainForces, StepStats)>,
+    pool: rayon::ThreadPool,
+    step: u64,
+}
+
+impl KernelBackend {
+    /// Build the kernel for `model`.
+    pub fn new(model: &Model, opts: KernelOptions) -> Self {
+        let mut pool = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = opts.threads {
+            pool = pool.num_threads(n.max(1));
+        }
+        let n = model.grains.len();
+        KernelBackend {
+            list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
+            walls: build_walls(model),
+            wall_slots: vec![Vec::new(); n],
+            wall_out: vec![Default::default(); n],
+            // building a pool fails only if the OS refuses threads; fall back to one thread
+            pool: pool.build().unwrap_or_else(|_| rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one thread")),
+            step: 0,
+        }
+    }
+
+    /// Threads in use.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    /// Neighbour-list builds so far.
+    pub fn list_builds(&self) -> u64 {
+        self.list.builds
+    }
+
+    /// Listed pairs.
+    pub fn listed_pairs(&self) -> usize {
+        self.list.entries.len()
+    }
+}
+
+impl Backend for KernelBackend {
+    fn name(&self) -> &'static str {
+        "kernel"
+    }
+
+    fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        self.step += 1;
+        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        let list = &mut self.list;
+        let (walls, slots, wall_out) = (&self.walls, &mut self.wall_slots, &mut self.wall_out);
+        let step = self.step;
+        let wall_material = &ia.wall_material;
+        let stats = self.pool.install(|| {
+            list.update(s);
+            let st: &GrainState = s;
+            list.entries.par_iter_mut().for_each(|e| {
+                let (i, j) = (e.i as usize, e.j as usize);
+                match grain_pair(st, i, j, dt) {
+                    Some(c) => {
+                        let law = laws.get(st.material[i], st.material[j]);
+                        e.out = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
+                        e.active = true;
+                        e.overlap_over_d = c.overlap_over_d;
+                    }
+                    None => {
+                        e.active = false;
+                        e.state = ContactState::default();
+                        e.out = PairForces::default();
+                        e.overlap_over_d = 0.0;
+                    }
+                }
+            });
+            if !walls.is_empty() {
+                let pass = WallPass { walls, wall_material, laws, dt, correct, step };
+                slots.par_iter_mut().zip(wall_out.par_iter_mut()).enumerate().for_each_init(
+                    Scratch::default,
+                    |scr, (i, (sl, out))| *out = pass.grain(st, i, sl, scr),
+                );
+            }
+            let grain_stats = list
+                .entries
+                .par_iter()
+                .map(|e| StepStats {
+                    grain_contacts: e.active as usize,
+                    wall_contacts: 0,
+                    max_overlap_over_d: e.overlap_over_d,
+                })
+                .reduce(StepStats::default, StepStats::merge);
+            let wall_stats = wall_out.par_iter().map(|o| o.1).reduce(StepStats::default, StepStats::merge);
+            // each grain sums its own entries, then those where it is second, in order
+            let (entries, own, rev_start, rev) = (&list.entries, &list.own, &list.rev_start, &list.rev);
+            let has_walls = !walls.is_empty();
+            s.f.par_iter_mut()
+                .zip(s.t.par_iter_mut())
+                .zip(s.impulse.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((f, t), imp))| {
+                    let (mut fi, mut ti, mut ji) = if has_walls {
+                        let w = &wall_out[i].0;
+                        (w.force, w.torque, w.impulse)
+                    } else {
+                        (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+                    };
+                    for e in &entries[own[i] as usize..own[i + 1] as usize] {
+                        if e.active {
+                            fi += e.out.force_i;
+                            ti += e.out.torque_i;
+                            ji += e.out.impulse_i;
+                        }
+                    }
+                    for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
+                        let e = &entries[k as usize];
+                        if e.active {
+                            fi -= e.out.force_i;
+                            ti += e.out.torque_j;
+                            ji -= e.out.impulse_i;
+                        }
+                    }
+                    *f = fi;
+                    *t = ti;
+                    *imp = ji;
+                });
+            grain_stats.merge(wall_stats)
+        });
+        ia.stats = stats;
+    }
+}

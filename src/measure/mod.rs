@@ -1,0 +1,6 @@
+//! Measures computed from a grain configuration alone (positions and radii), so that any
+//! backend — or another kernel's output — is measured the same way.
+
+mod bulk;
+
+pub use bulk::{coordination, packing_fraction, BulkRegion};

@@ -8,6 +8,7 @@ pub mod backend;
 pub mod compare;
 pub mod contact;
 pub mod dynamics;
+pub mod experiments;
 pub mod geometry;
 pub mod math;
 pub mod measure;

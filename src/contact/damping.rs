@@ -84,8 +84,26 @@ pub fn collision(shape: Shape, zeta: f64, clamp: bool) -> (f64, f64) {
     (0.0, t)
 }
 
-/// ζ that gives restitution `e` (0 < e ≤ 1) for the law shape and clamp convention.
+/// ζ that gives restitution `e` (0 < e ≤ 1) for the law shape and clamp convention
+/// (solved once per distinct (shape, e, clamp) in a process, then remembered).
 pub fn zeta_for(shape: Shape, e: f64, clamp: bool) -> f64 {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    type Cache = Mutex<HashMap<(bool, u64, bool), f64>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let key = (shape == Shape::Hertz, e.to_bits(), clamp);
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(z) = cache.lock().ok().and_then(|c| c.get(&key).copied()) {
+        return z;
+    }
+    let z = solve_zeta(shape, e, clamp);
+    if let Ok(mut c) = cache.lock() {
+        c.insert(key, z);
+    }
+    z
+}
+
+fn solve_zeta(shape: Shape, e: f64, clamp: bool) -> f64 {
     if e >= 1.0 {
         return 0.0;
     }

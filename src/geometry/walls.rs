@@ -37,9 +37,41 @@ pub struct Cylinder {
     pub bottom: bool,
     /// Orifice radius (m), 0 for closed.
     pub orifice: f64,
+    /// Rotation about the axis (rad/s).
+    pub omega: f64,
 }
 
 impl Cylinder {
+    /// Velocity of the wall at point `p` (m/s): ω a × (p − base).
+    #[inline]
+    pub fn velocity_at(&self, p: Vec3) -> Vec3 {
+        if self.omega == 0.0 { Vec3::ZERO } else { (self.omega * self.axis).cross(p - self.base) }
+    }
+
+    /// The cylinder of a model wall shape, if it is one.
+    pub fn from_shape(shape: &crate::model::WallShape) -> Option<Self> {
+        match *shape {
+            crate::model::WallShape::Cylinder {
+                base,
+                axis,
+                radius_m,
+                height_m,
+                bottom,
+                orifice_radius_m,
+                angular_velocity_rad_s,
+            } => Some(Cylinder {
+                base,
+                axis,
+                radius: radius_m,
+                height: height_m,
+                bottom,
+                orifice: orifice_radius_m,
+                omega: angular_velocity_rad_s,
+            }),
+            _ => None,
+        }
+    }
+
     /// Contacts of a sphere with the side, the bottom face and the orifice rim, at most
     /// two (side + bottom in the corner; rim alone inside the orifice).
     pub fn contacts(&self, c: Vec3, r: f64, out: &mut Vec<AnalyticContact>) {
@@ -81,7 +113,7 @@ mod tests {
     use super::*;
 
     fn silo() -> Cylinder {
-        Cylinder { base: Vec3::ZERO, axis: Vec3::Z, radius: 0.15, height: 0.5, bottom: true, orifice: 0.05 }
+        Cylinder { base: Vec3::ZERO, axis: Vec3::Z, radius: 0.15, height: 0.5, bottom: true, orifice: 0.05, omega: 0.0 }
     }
 
     #[test]

@@ -37,9 +37,11 @@ impl BulkRegion {
     }
 }
 
-/// Solid volume fraction inside the bulk region, by sampling a regular grid of 64³ points
-/// (statistical resolution ~ 1/√(64³ φ(1−φ)) ≈ 0.1% for φ ≈ 0.6).
+/// Solid volume fraction inside the bulk region, by stratified sampling: one point at a
+/// random place (fixed seed) in each of 64³ sub-cells, which avoids the aliasing of a
+/// regular grid against a regular packing (statistical resolution ≈ 0.1% for φ ≈ 0.6).
 pub fn packing_fraction(x: &[Vec3], r: &[f64]) -> Option<f64> {
+    let mut rng = crate::math::Rng::new(0x5eed);
     let region = BulkRegion::of(x, r)?;
     let r_max = r.iter().copied().fold(0.0, f64::max);
     let grid = CellGrid::build(x, 2.0 * r_max);
@@ -49,7 +51,8 @@ pub fn packing_fraction(x: &[Vec3], r: &[f64]) -> Option<f64> {
     for k in 0..n {
         for j in 0..n {
             for i in 0..n {
-                let p = region.min + step * Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5);
+                let jitter = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform());
+                let p = region.min + step * (Vec3::new(i as f64, j as f64, k as f64) + jitter);
                 let mut hit = false;
                 grid.for_each_near(p, |g| {
                     let g = g as usize;
@@ -105,7 +108,7 @@ mod tests {
         }
         let rr = vec![r; x.len()];
         let phi = packing_fraction(&x, &rr).unwrap();
-        // 64³ samples against a lattice of the same order: sampling error well below 1%
+        // 262,144 stratified samples: the standard error is below 0.1%
         assert!((phi - std::f64::consts::PI / 6.0).abs() < 5e-3, "φ = {phi}");
         let z = coordination(&x, &rr);
         let inner = 6.0 * (n as f64 - 1.0) / n as f64; // 3 n²(n−1) bonds

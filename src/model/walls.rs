@@ -31,6 +31,8 @@ pub enum WallShape {
         bottom: bool,
         /// Orifice radius in the bottom (m), 0 for a closed bottom.
         orifice_radius_m: f64,
+        /// Rotation about its own axis (rad/s), right-handed about `axis`.
+        angular_velocity_rad_s: f64,
     },
     /// Static triangle mesh (already scaled and placed in world coordinates).
     Mesh {

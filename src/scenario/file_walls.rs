@@ -73,6 +73,10 @@ pub struct CylinderWallSpec {
     /// Default 0 (closed). Needs `bottom`.
     #[serde(default)]
     pub orifice_radius_m: f64,
+    /// Rotation of the cylinder about its own axis (rad/s, right-handed about `axis`): a
+    /// rotating drum. The shape does not change; grains feel the wall's velocity. Default 0.
+    #[serde(default)]
+    pub angular_velocity_rad_s: f64,
 }
 
 /// A mesh wall: the file's vertices are scaled, then rotated, then translated.

@@ -193,9 +193,18 @@ pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioErro
         }
         Some(v) if v.as_u64() == Some(FORMAT_VERSION) => {}
         Some(v) => {
+            let mut found = v.to_string();
+            if found.len() > 40 {
+                let cut = (0..=37)
+                    .rev()
+                    .find(|&i| found.is_char_boundary(i))
+                    .unwrap_or(0);
+                found.truncate(cut);
+                found.push_str("...");
+            }
             return Err(ScenarioError::Version {
                 path: origin.to_path_buf(),
-                found: Some(v.to_string()),
+                found: Some(found),
             });
         }
     }

@@ -1,6 +1,17 @@
 //! Scenario files: the JSON format (version 1), loading, validation into a [`Model`], and
 //! grain creation (lattice and random fills).
 //!
+//! A scenario is one JSON object, all SI units, field names carrying their unit:
+//! `version` (1, required), `name`, `gravity_m_s2`, `materials` (by name), `pairs`
+//! (per-pair coefficient overrides), `contact` (normal, tangential, friction and rolling
+//! laws), `species`, `grains` (sources: a `fill` of a box or cylinder, on a lattice or by
+//! random insertion, or an `explicit` list), `walls` (plane, box, cylinder, mesh) and `run`.
+//! Every field, its unit and default is described in [`file`] and in the JSON Schema from
+//! [`json_schema`] (`mixdem schema`); `tests/scenarios/good/full.json` uses every section.
+//!
+//! Loading never panics: every problem is a [`ScenarioError`] whose message names the file,
+//! the line and column or the field path (`materials[0].poisson`), and a fix.
+//!
 //! ```no_run
 //! let model = mixdem::scenario::load_path(std::path::Path::new("scenarios/settle.json"))?;
 //! println!("{} grains", model.grains.len());

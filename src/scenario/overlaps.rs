@@ -104,6 +104,7 @@ pub(crate) fn check_walls(
                     height_m,
                     bottom,
                     orifice_radius_m,
+                    ..
                 } => {
                     let rel = p - *base;
                     let t = rel.dot(*axis);

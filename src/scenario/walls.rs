@@ -151,6 +151,7 @@ fn cylinder(cx: &Ctx, field: &str, c: &CylinderWallSpec) -> Result<WallShape> {
         height_m,
         bottom: c.bottom,
         orifice_radius_m,
+        angular_velocity_rad_s: c.angular_velocity_rad_s,
     })
 }
 

@@ -122,16 +122,7 @@ pub fn build_walls(model: &Model) -> Vec<KernelWall> {
         .iter()
         .map(|w| match &w.shape {
             WallShape::Plane { point, normal } => KernelWall::Plane { point: *point, normal: *normal },
-            WallShape::Cylinder { base, axis, radius_m, height_m, bottom, orifice_radius_m } => {
-                KernelWall::Cylinder(Cylinder {
-                    base: *base,
-                    axis: *axis,
-                    radius: *radius_m,
-                    height: *height_m,
-                    bottom: *bottom,
-                    orifice: *orifice_radius_m,
-                })
-            }
+            WallShape::Cylinder { .. } => KernelWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder")),
             WallShape::Mesh { mesh, .. } => KernelWall::Mesh {
                 mesh: mesh.clone(),
                 topo: MeshTopology::new(mesh),
@@ -185,14 +176,15 @@ impl WallPass<'_> {
             match wall {
                 KernelWall::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(c, r, *point, *normal) {
-                        self.one(s, i, w, &pc, &[], slots, &mut acc, &mut stats);
+                        self.one(s, i, w, &pc, Vec3::ZERO, &[], slots, &mut acc, &mut stats);
                     }
                 }
                 KernelWall::Cylinder(cyl) => {
                     scr.analytic.clear();
                     cyl.contacts(c, r, &mut scr.analytic);
                     for pc in &scr.analytic {
-                        self.one(s, i, w, pc, &[], slots, &mut acc, &mut stats);
+                        let v = cyl.velocity_at(c + (r - pc.overlap) * pc.normal);
+                        self.one(s, i, w, pc, v, &[], slots, &mut acc, &mut stats);
                     }
                 }
                 KernelWall::Mesh { mesh, topo, grid } => {
@@ -205,7 +197,7 @@ impl WallPass<'_> {
                             scr.nbrs.extend_from_slice(topo.vertex_triangles(v));
                         }
                         let pc = AnalyticContact { feature: mc.triangle, normal: -mc.normal, overlap: mc.overlap };
-                        self.one(s, i, w, &pc, &scr.nbrs, slots, &mut acc, &mut stats);
+                        self.one(s, i, w, &pc, Vec3::ZERO, &scr.nbrs, slots, &mut acc, &mut stats);
                     }
                 }
             }
@@ -221,6 +213,7 @@ impl WallPass<'_> {
         i: usize,
         w: usize,
         pc: &AnalyticContact,
+        wall_velocity: Vec3,
         neighbours: &[u32],
         slots: &mut Vec<WallSlot>,
         acc: &mut GrainForces,
@@ -244,7 +237,7 @@ impl WallPass<'_> {
             slots.len() - 1
         });
         slots[k].step = self.step;
-        let wc = WallContact { wall: w, sub, normal: pc.normal, overlap: pc.overlap, wall_velocity: Vec3::ZERO };
+        let wc = WallContact { wall: w, sub, normal: pc.normal, overlap: pc.overlap, wall_velocity };
         let pair = wall_contact(s, i, &wc, self.dt);
         let law = self.laws.get(s.material[i], self.wall_material[w]);
         let g = evaluate_wall(&pair, law, &mut slots[k].state, new, self.dt, self.correct);

@@ -82,16 +82,9 @@ impl RapierBackend {
                     colliders.insert_with_parent(co, ground, &mut bodies);
                     walls.push(WallGeom::Plane { point: *point, normal: *normal });
                 }
-                WallShape::Cylinder { base, axis, radius_m, height_m, bottom, orifice_radius_m } => {
+                WallShape::Cylinder { .. } => {
                     analytic.push(w);
-                    walls.push(WallGeom::Cylinder(Cylinder {
-                        base: *base,
-                        axis: *axis,
-                        radius: *radius_m,
-                        height: *height_m,
-                        bottom: *bottom,
-                        orifice: *orifice_radius_m,
-                    }));
+                    walls.push(WallGeom::Cylinder(Cylinder::from_shape(&wall.shape).expect("a cylinder")));
                 }
                 WallShape::Mesh { mesh, .. } => {
                     // the validated mesh is non-empty with indices in range, so parry accepts it;
@@ -192,7 +185,9 @@ impl Backend for RapierBackend {
                     self.scratch_analytic.clear();
                     cyl.contacts(s.x[i], s.radius[i], &mut self.scratch_analytic);
                     for c in &self.scratch_analytic {
-                        let wc = WallContact { wall: w, sub: c.feature, normal: c.normal, overlap: c.overlap, wall_velocity: Vec3::ZERO };
+                        let at = s.x[i] + (s.radius[i] - c.overlap) * c.normal;
+                        let wall_velocity = cyl.velocity_at(at);
+                        let wc = WallContact { wall: w, sub: c.feature, normal: c.normal, overlap: c.overlap, wall_velocity };
                         ia.grain_wall(s, i, &wc);
                     }
                 }

@@ -1,0 +1,7 @@
+//! Small reference experiments built in code — impacts, oblique impacts, inclines, a
+//! settled bed, a rotating drum — used by the accuracy benchmark and the tests, each with
+//! the quantity it measures and (where one exists) its closed form.
+
+pub mod accuracy;
+pub mod build;
+pub mod cases;

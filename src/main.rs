@@ -90,6 +90,25 @@ enum Command {
     },
     /// Print the JSON Schema of scenario files (for editor completion).
     Schema,
+    /// Benchmarks: run time against error, and speed against LIGGGHTS.
+    Bench {
+        #[command(subcommand)]
+        which: BenchCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Sweep the accuracy knobs (dt, skin) over the reference cases on both backends and
+    /// write accuracy.csv and accuracy.png.
+    Accuracy {
+        /// Output folder.
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+        /// A quick subset (impacts, oblique impact, incline; three dt values).
+        #[arg(long)]
+        quick: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -141,6 +160,27 @@ fn real_main() -> anyhow::Result<ExitCode> {
             println!("{}
   outputs in {}", report.verdict(), out_dir.display());
             Ok(if report.pass { ExitCode::SUCCESS } else { ExitCode::from(4) })
+        }
+        Command::Bench { which: BenchCommand::Accuracy { out, quick } } => {
+            use mixdem::experiments::accuracy;
+            let sweep = if quick { accuracy::Sweep::quick() } else { accuracy::Sweep::full() };
+            eprintln!("case                          backend  dt/stable  skin/d   error      wall_s");
+            let rows = accuracy::run_sweep(&sweep, |r| {
+                eprintln!(
+                    "{:<30}{:<9}{:<11}{:<9}{:<11.3e}{:.2}{}",
+                    r.case,
+                    r.backend,
+                    r.safety,
+                    if r.skin_over_d.is_nan() { "-".to_string() } else { r.skin_over_d.to_string() },
+                    r.error,
+                    r.wall_s,
+                    if r.default { "  (default)" } else { "" }
+                )
+            });
+            accuracy::write_csv(&rows, &out).context("writing accuracy.csv")?;
+            accuracy::write_png(&rows, &out).context("writing accuracy.png")?;
+            println!("wrote {} and {}", out.join("accuracy.csv").display(), out.join("accuracy.png").display());
+            Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenario: path } => match scenario::load_path(&path) {
             Ok(model) => {

@@ -5,85 +5,13 @@ mod common;
 
 use common::*;
 use mixdem::contact::damping;
-use mixdem::math::Vec3;
+use mixdem::experiments::cases::{self, Impact};
+use mixdem::run::BackendKind;
 use mixdem::model::*;
 
-/// What one impact measured.
-#[derive(Debug)]
-struct Impact {
-    /// Realised restitution −v_out/v_in of the normal relative velocity.
-    e: f64,
-    /// Contact duration from the overlap's zero crossings, interpolated (s).
-    t_c: f64,
-    /// Largest normal force seen at a step (N).
-    f_max: f64,
-    /// Largest overlap (m).
-    delta_max: f64,
-    /// |ΔKE| / KE_in.
-    de_rel: f64,
-}
-
-/// Run one head-on impact along x. With `wall`, grain 0 hits a plane at x = 0 whose
-/// material is 1; otherwise grains 0 and 1 approach each other with ±v.
+/// One head-on impact on the Rapier backend (see `experiments::cases::impact`).
 fn impact(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall: bool, dt: f64) -> Impact {
-    let mut g = GrainSet::default();
-    // start 2.37 steps of approach from touching: an arbitrary phase of the step grid
-    let gap = 2.37 * v * dt;
-    let walls = if wall {
-        g.push(r, 0, 0, Vec3::new(r + gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
-        vec![plane(Vec3::ZERO, Vec3::X, 1)]
-    } else {
-        g.push(r, 0, 0, Vec3::new(-(r + 0.5 * gap), 0.0, 0.0), Vec3::new(v, 0.0, 0.0));
-        g.push(r, 0, 0, Vec3::new(r + 0.5 * gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
-        vec![]
-    };
-    let m = model(materials, laws, g, walls, Vec3::ZERO);
-    let mut sim = rapier_sim(&m, dt);
-    let overlap = |s: &mixdem::dynamics::GrainState| {
-        if wall { r - s.x[0].x } else { 2.0 * r - (s.x[1].x - s.x[0].x) }
-    };
-    let rel_v = |s: &mixdem::dynamics::GrainState| if wall { -s.v[0].x } else { s.v[0].x - s.v[1].x };
-    let v_in = rel_v(&sim.state);
-    let ke_in = sim.state.ke_trans();
-    let (mut t_start, mut t_end) = (None, None);
-    let (mut f_max, mut d_max) = (0.0f64, 0.0f64);
-    let mut prev = overlap(&sim.state);
-    let mut steps_after = 0;
-    for _ in 0..1_000_000 {
-        sim.step();
-        let d = overlap(&sim.state);
-        let t = sim.state.time;
-        if prev <= 0.0 && d > 0.0 && t_start.is_none() {
-            t_start = Some(t - dt * d / (d - prev));
-        }
-        if prev > 0.0 && d <= 0.0 && t_start.is_some() && t_end.is_none() {
-            t_end = Some(t - dt * d / (d - prev));
-        }
-        f_max = f_max.max(sim.state.f[0].length());
-        d_max = d_max.max(d);
-        prev = d;
-        if t_end.is_some() || (t_start.is_some() && sim.state.f[0].length() == 0.0 && rel_v(&sim.state) < 0.0) {
-            steps_after += 1;
-            if steps_after > 3 {
-                break;
-            }
-        }
-    }
-    let t_c = match (t_start, t_end) {
-        (Some(a), Some(b)) => b - a,
-        _ => f64::NAN,
-    };
-    Impact {
-        e: -rel_v(&sim.state) / v_in,
-        t_c,
-        f_max,
-        delta_max: d_max,
-        de_rel: ((sim.state.ke_trans() - ke_in) / ke_in).abs(),
-    }
-}
-
-fn rigid() -> Material {
-    material("rigid", 1e30, 0.3, 1.0, 1.0, 0.0, 0.0)
+    cases::impact(materials, laws, r, v, wall, dt, BackendKind::Rapier)
 }
 
 fn hertz_laws(damped: bool, clamp: bool) -> ContactLaws {

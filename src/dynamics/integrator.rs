@@ -22,6 +22,9 @@ pub struct VelocityVerlet {
     pub dt: f64,
     /// Gravity (m/s²).
     pub gravity: Vec3,
+    /// Integrate orientations. A sphere's orientation enters no force, so it is skipped
+    /// unless something reads it (clumps, orientation outputs).
+    pub track_orientation: bool,
 }
 
 impl VelocityVerlet {
@@ -40,7 +43,7 @@ impl VelocityVerlet {
                 s.w[i] = w_half;
                 s.w_pred[i] = w_half + h * alpha;
                 let angle = w_half.length() * dt;
-                if angle > 0.0 {
+                if self.track_orientation && angle > 0.0 {
                     let dq = Quat::from_axis_angle(w_half / w_half.length(), angle);
                     s.q[i] = (dq * s.q[i]).normalize();
                 }

@@ -172,3 +172,37 @@ pub fn write_csv(rows: &[AccuracyRow], dir: &Path) -> Result<(), OutputError> {
     }
     write_atomic(&dir.join("accuracy.csv"), out.as_bytes())
 }
+
+/// Write `accuracy.png` into `dir`: error against wall time, log–log, one panel per case,
+/// one series per backend (and knob), the default settings marked.
+pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::plot::PlotError> {
+    use crate::output::plot::{write_png, Figure, Panel, Series};
+    let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    cases.dedup();
+    let panels = cases
+        .iter()
+        .map(|case| {
+            let mine: Vec<&AccuracyRow> = rows.iter().filter(|r| r.case == *case).collect();
+            let mut names: Vec<&str> = mine.iter().map(|r| r.backend.as_str()).collect();
+            names.sort_unstable();
+            names.dedup();
+            Panel {
+                title: case.to_string(),
+                x_label: "wall time (s)".into(),
+                y_label: "relative error".into(),
+                log_x: true,
+                log_y: true,
+                series: names
+                    .iter()
+                    .map(|b| Series {
+                        label: b.to_string(),
+                        points: mine.iter().filter(|r| r.backend == *b).map(|r| (r.wall_s, r.error)).collect(),
+                    })
+                    .collect(),
+                markers: mine.iter().filter(|r| r.default).map(|r| (r.wall_s, r.error, format!("default ({})", r.backend))).collect(),
+            }
+        })
+        .collect();
+    let fig = Figure { title: "mixdem: error against run time".into(), panels, columns: 3, panel_size_px: (480, 360) };
+    write_png(&fig, &dir.join("accuracy.png"))
+}

@@ -5,6 +5,7 @@
 mod atomic;
 mod particles;
 mod summary;
+pub mod plot;
 
 pub use atomic::{write_atomic, OutputError};
 pub use particles::write_particles;

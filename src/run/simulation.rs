@@ -31,7 +31,7 @@ impl Simulation {
         let mut sim = Simulation {
             state: GrainState::new(model),
             interactions,
-            integrator: VelocityVerlet { dt, gravity: model.gravity },
+            integrator: VelocityVerlet { dt, gravity: model.gravity, track_orientation: false },
             backend,
         };
         sim.backend.compute_forces(&mut sim.state, &mut sim.interactions);

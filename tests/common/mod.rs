@@ -1,134 +1,22 @@
-//! Helpers shared by the physics tests: small models built in code.
-#![allow(dead_code)]
+//! Helpers shared by the physics tests: small models built in code (the library's
+//! `experiments::build`), and simulations on each backend.
+#![allow(dead_code, unused_imports)]
 
-use mixdem::backend::rapier::RapierBackend;
-use mixdem::math::Vec3;
-use mixdem::model::*;
-use mixdem::run::Simulation;
-
-/// A material with the given elastic constants and contact coefficients.
-pub fn material(name: &str, young: f64, poisson: f64, density: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
-    Material {
-        name: name.into(),
-        young_pa: young,
-        poisson,
-        density_kg_m3: density,
-        restitution: e,
-        mu_static: mu_s,
-        mu_dynamic: mu_d,
-        mu_rolling: 0.0,
-    }
-}
-
-/// Contact laws with the given normal and tangential laws, slip-speed friction.
-pub fn laws(normal: NormalLawKind, tangential: TangentialLawKind, clamp: bool) -> ContactLaws {
-    ContactLaws {
-        normal,
-        tangential,
-        friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
-        rolling: RollingLawKind::None,
-        clamp_attractive: clamp,
-    }
-}
-
-/// A model with the given materials (pair coefficients mixed as min e, mean μ), laws,
-/// grains and walls, and gravity.
-pub fn model(materials: Vec<Material>, laws: ContactLaws, grains: GrainSet, walls: Vec<Wall>, gravity: Vec3) -> Model {
-    let n = materials.len();
-    let mut pairs = Vec::new();
-    for a in &materials {
-        for b in &materials {
-            pairs.push(PairCoefficients {
-                restitution: a.restitution.min(b.restitution),
-                mu_static: 0.5 * (a.mu_static + b.mu_static),
-                mu_dynamic: 0.5 * (a.mu_dynamic + b.mu_dynamic),
-                mu_rolling: 0.5 * (a.mu_rolling + b.mu_rolling),
-            });
-        }
-    }
-    assert_eq!(pairs.len(), n * n);
-    Model {
-        name: "test".into(),
-        gravity,
-        materials,
-        pairs,
-        laws,
-        species: vec![Species { name: "default".into() }],
-        grains,
-        walls,
-        control: RunControl {
-            duration_s: 1.0,
-            settle_s: 0.0,
-            dt: TimeStepChoice::Auto { safety: 0.2 },
-            expected_speed_m_s: 1.0,
-            output_interval_s: 0.1,
-            write_particles: false,
-            seed: 1,
-        },
-    }
-}
-
-/// A plane wall of material `material`.
-pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
-    Wall { name: "plane".into(), material, shape: WallShape::Plane { point, normal } }
-}
+pub use mixdem::experiments::build::{laws, material, model, plane, rigid, small_bed, sphere_mass};
+use mixdem::model::Model;
+use mixdem::run::{BackendKind, Simulation};
 
 /// A Rapier-backed simulation of the model at time step dt.
 pub fn rapier_sim(m: &Model, dt: f64) -> Simulation {
-    Simulation::new(m, Box::new(RapierBackend::new(m)), dt)
-}
-
-/// Mass of a sphere.
-pub fn sphere_mass(r: f64, rho: f64) -> f64 {
-    rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
+    mixdem::experiments::build::sim(m, BackendKind::Rapier, dt, None, None)
 }
 
 /// A kernel-backed simulation of the model at time step dt with `threads` workers.
 pub fn kernel_sim(m: &Model, dt: f64, threads: usize) -> Simulation {
-    use mixdem::backend::kernel::{KernelBackend, KernelOptions};
-    let opts = KernelOptions { threads: Some(threads), skin_m: None };
-    Simulation::new(m, Box::new(KernelBackend::new(m, opts)), dt)
+    mixdem::experiments::build::sim(m, BackendKind::Kernel, dt, Some(threads), None)
 }
 
-/// Grains of diameter `d` on a jittered lattice of n×n×layers in a box with a floor and
-/// four side planes, random initial velocities of up to `v` (seeded): a small bed for
-/// backend comparisons. Glass-like Hertz–Mindlin grains with friction.
-pub fn small_bed(n: usize, layers: usize, d: f64, v: f64, seed: u64) -> Model {
-    use mixdem::math::Rng;
-    let mut rng = Rng::new(seed);
-    let mut g = GrainSet::default();
-    let spacing = 1.1 * d;
-    let side = n as f64 * spacing;
-    for k in 0..layers {
-        for j in 0..n {
-            for i in 0..n {
-                let p = Vec3::new(
-                    (i as f64 + 0.5) * spacing + rng.range(-0.02, 0.02) * d,
-                    (j as f64 + 0.5) * spacing + rng.range(-0.02, 0.02) * d,
-                    (k as f64 + 0.5) * spacing,
-                );
-                let vel = Vec3::new(rng.range(-v, v), rng.range(-v, v), rng.range(-v, v));
-                g.push(0.5 * d * rng.range(0.9, 1.0), 0, 0, p, vel);
-            }
-        }
-    }
-    let walls = vec![
-        plane(Vec3::ZERO, Vec3::Z, 1),
-        plane(Vec3::ZERO, Vec3::X, 1),
-        plane(Vec3::ZERO, Vec3::Y, 1),
-        plane(Vec3::new(side, 0.0, 0.0), -Vec3::X, 1),
-        plane(Vec3::new(0.0, side, 0.0), -Vec3::Y, 1),
-    ];
-    let mats = vec![
-        material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4),
-        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
-    ];
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
-    model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81))
-}
-
-/// Stable time step of a model (the automatic choice).
+/// The automatic time step of a model (default safety).
 pub fn auto_dt(m: &Model) -> f64 {
-    let laws = mixdem::contact::PairTable::new(m);
-    0.2 * mixdem::dynamics::timestep::limits(m, &laws).min()
+    mixdem::experiments::build::auto_dt(m, mixdem::dynamics::timestep::DEFAULT_SAFETY)
 }

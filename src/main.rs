@@ -157,6 +157,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
             };
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
             compare::write_report(&report, &out_dir).context("writing the comparison")?;
+            compare::write_png(&report, &out_dir).context("writing compare.png")?;
             println!("{}
   outputs in {}", report.verdict(), out_dir.display());
             Ok(if report.pass { ExitCode::SUCCESS } else { ExitCode::from(4) })

@@ -258,3 +258,47 @@ pub fn compare_external(
 fn backend_name(k: BackendKind) -> String {
     format!("{k:?}").to_lowercase()
 }
+
+/// Write compare.png into `dir`: the RMS deviation (log) and each statistic against time,
+/// both runs overlaid.
+pub fn write_png(report: &CompareReport, dir: &Path) -> Result<(), crate::output::plot::PlotError> {
+    use crate::output::plot::{write_png, Figure, Panel, Series};
+    let [a, b] = &report.names;
+    let pts = |f: &dyn Fn(&CompareRow) -> f64| report.rows.iter().map(|r| (r.t_s, f(r))).collect::<Vec<_>>();
+    let pair = |title: &str, y: &str, f: &dyn Fn(&CompareRow, usize) -> f64, log_y: bool| Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        log_x: false,
+        log_y,
+        series: vec![
+            Series { label: a.clone(), points: pts(&|r| f(r, 0)) },
+            Series { label: b.clone(), points: pts(&|r| f(r, 1)) },
+        ],
+        markers: Vec::new(),
+    };
+    let horizon_t = report.rows.iter().find(|r| r.step == report.tolerances.horizon_steps).map(|r| r.t_s);
+    let dev = Panel {
+        title: "RMS position difference (chaotic: diverges later)".into(),
+        x_label: "t (s)".into(),
+        y_label: "RMS / d".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![Series { label: format!("{a} − {b}"), points: pts(&|r| r.rms_dev_over_d) }],
+        markers: horizon_t
+            .map(|t| vec![(t, report.horizon_rms_over_d.max(1e-16), format!("{} steps", report.tolerances.horizon_steps))])
+            .unwrap_or_default(),
+    };
+    let fig = Figure {
+        title: format!("compare {a} vs {b}: {}", if report.pass { "agree" } else { "disagree" }),
+        panels: vec![
+            dev,
+            pair("kinetic energy", "KE (J)", &|r, k| r.ke_j[k], true),
+            pair("coordination number", "Z", &|r, k| r.coordination[k], false),
+            pair("bulk packing fraction", "φ", &|r, k| r.packing[k], false),
+        ],
+        columns: 2,
+        panel_size_px: (560, 380),
+    };
+    write_png(&fig, &dir.join("compare.png"))
+}

@@ -11,10 +11,13 @@
 //!   3.5/m* (translation plus rotation of solid spheres). A fixed dt above this bound is
 //!   refused (it would blow up), unless the user insists.
 //!
-//! The automatic dt is `safety × min(dt_R, t_c, 2/ω)`. The default safety 0.2 puts
-//! dt at ≤ 1/16 of a collision (the 2/ω bound is 0.64 t_c for a linear spring), where the
-//! tests measure the error in e below 0.5% and energy drift of elastic impacts below
-//! 1e-4 per collision; it is also the usual 20% of the Rayleigh step.
+//! The automatic dt is `safety × min(dt_R, t_c, 2/ω)`. The default safety 0.2 is the
+//! usual 20% of the Rayleigh step and gives 10–16 steps per collision at the expected top
+//! speed (the 2/ω bound is 0.5–0.64 t_c). Measured by `mixdem bench accuracy` at the
+//! default, for a single impact at that top speed: error in e 0.55% (Hertz–Mindlin, e =
+//! 0.5), 1.3% (Walton–Braun), 3.5% (linear spring-dashpot), F_max 0.24% (Hertz); slower
+//! contacts (most contacts in a bed) last longer and are resolved better. Set
+//! `run.dt_safety` to 0.1 to divide those errors by about four (second order).
 
 use crate::contact::normal::{hertz, NormalLaw};
 use crate::contact::tangential::TangentialLaw;

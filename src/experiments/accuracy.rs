@@ -59,10 +59,17 @@ impl Sweep {
     }
 }
 
-fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+/// Run `f` and time it; runs shorter than 50 ms are repeated (they are deterministic) and
+/// the mean taken, so that sub-millisecond cases get a usable wall time.
+fn timed<T>(mut f: impl FnMut() -> T) -> (T, f64) {
     let t = Instant::now();
-    let v = f();
-    (v, t.elapsed().as_secs_f64())
+    let mut v = f();
+    let mut reps = 1u32;
+    while t.elapsed().as_secs_f64() < 0.05 {
+        v = f();
+        reps += 1;
+    }
+    (v, t.elapsed().as_secs_f64() / reps as f64)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -105,7 +112,7 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
             for &s in &sweep.safeties {
                 let (mats, l, r, v, wall) = setup();
                 let dt = auto_dt(&impact_model(mats.clone(), l.clone(), r, v, wall), s);
-                let (got, w) = timed(|| impact(mats, l, r, v, wall, dt, b));
+                let (got, w) = timed(|| impact(mats.clone(), l.clone(), r, v, wall, dt, b));
                 push(&mut rows, name, b, s, skin_of(b), rel(got.e, *e), w);
             }
         }
@@ -117,7 +124,7 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
             let l = laws(NormalLawKind::Hertz, TangentialLawKind::None, true);
             let (r, v) = (0.01, 10.0);
             let dt = auto_dt(&impact_model(mats.clone(), l.clone(), r, v, false), s);
-            let (got, w) = timed(|| impact(mats.clone(), l, r, v, false, dt, b));
+            let (got, w) = timed(|| impact(mats.clone(), l.clone(), r, v, false, dt, b));
             let e_star = crate::contact::pair::effective_young(&mats[0], &mats[0]);
             let g = crate::contact::PairGeometry { r_eff: 0.5 * r, m_eff: 0.5 * sphere_mass(r, 2800.0), i_roll: 0.0 };
             let d = crate::contact::normal::hertz::max_overlap(e_star, &g, 2.0 * v);

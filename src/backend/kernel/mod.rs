@@ -102,7 +102,7 @@ impl Backend for KernelBackend {
         let stats = self.pool.install(|| {
             list.update(s);
             let st: &GrainState = s;
-            list.entries.par_iter_mut().for_each(|e| {
+            list.entries.par_iter_mut().with_min_len(512).for_each(|e| {
                 let (i, j) = (e.i as usize, e.j as usize);
                 match grain_pair(st, i, j, dt) {
                     Some(c) => {
@@ -111,12 +111,13 @@ impl Backend for KernelBackend {
                         e.active = true;
                         e.overlap_over_d = c.overlap_over_d;
                     }
-                    None => {
+                    None if e.active => {
                         e.active = false;
                         e.state = ContactState::default();
                         e.out = PairForces::default();
                         e.overlap_over_d = 0.0;
                     }
+                    None => {}
                 }
             });
             if !walls.is_empty() {
@@ -126,24 +127,18 @@ impl Backend for KernelBackend {
                     |scr, (i, (sl, out))| *out = pass.grain(st, i, sl, scr),
                 );
             }
-            let grain_stats = list
-                .entries
-                .par_iter()
-                .map(|e| StepStats {
-                    grain_contacts: e.active as usize,
-                    wall_contacts: 0,
-                    max_overlap_over_d: e.overlap_over_d,
-                })
-                .reduce(StepStats::default, StepStats::merge);
-            let wall_stats = wall_out.par_iter().map(|o| o.1).reduce(StepStats::default, StepStats::merge);
             // each grain sums its own entries, then those where it is second, in order
             let (entries, own, rev_start, rev) = (&list.entries, &list.own, &list.rev_start, &list.rev);
             let has_walls = !walls.is_empty();
-            s.f.par_iter_mut()
+            let grain_stats = s
+                .f
+                .par_iter_mut()
                 .zip(s.t.par_iter_mut())
                 .zip(s.impulse.par_iter_mut())
                 .enumerate()
-                .for_each(|(i, ((f, t), imp))| {
+                .with_min_len(256)
+                .map(|(i, ((f, t), imp))| {
+                    let mut st = StepStats::default();
                     let (mut fi, mut ti, mut ji) = if has_walls {
                         let w = &wall_out[i].0;
                         (w.force, w.torque, w.impulse)
@@ -152,6 +147,8 @@ impl Backend for KernelBackend {
                     };
                     for e in &entries[own[i] as usize..own[i + 1] as usize] {
                         if e.active {
+                            st.grain_contacts += 1;
+                            st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
                             fi += e.out.force_i;
                             ti += e.out.torque_i;
                             ji += e.out.impulse_i;
@@ -168,7 +165,10 @@ impl Backend for KernelBackend {
                     *f = fi;
                     *t = ti;
                     *imp = ji;
-                });
+                    st
+                })
+                .reduce(StepStats::default, StepStats::merge);
+            let wall_stats = wall_out.par_iter().map(|o| o.1).reduce(StepStats::default, StepStats::merge);
             grain_stats.merge(wall_stats)
         });
         ia.stats = stats;

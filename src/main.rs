@@ -12,7 +12,11 @@ use mixdem::run::{self, BackendKind, RunError, RunOptions};
 use mixdem::{compare, scenario};
 
 #[derive(Parser)]
-#[command(name = "mixdem", version, about = "Soft-sphere DEM for granular mixing, on Rapier")]
+#[command(
+    name = "mixdem",
+    version,
+    about = "Soft-sphere DEM for granular mixing, on Rapier"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -125,10 +129,20 @@ fn real_main() -> anyhow::Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
         Command::Schema => {
-            println!("{}", serde_json::to_string_pretty(&scenario::json_schema())?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&scenario::json_schema())?
+            );
             Ok(ExitCode::SUCCESS)
         }
-        Command::Compare { scenario: path, out, duration, against, backend, threads } => {
+        Command::Compare {
+            scenario: path,
+            out,
+            duration,
+            against,
+            backend,
+            threads,
+        } => {
             let model = match scenario::load_path(&path) {
                 Ok(m) => m,
                 Err(e) => {
@@ -145,7 +159,14 @@ fn real_main() -> anyhow::Result<ExitCode> {
                         .iter()
                         .map(|f| compare::external::read_csv_frame(f))
                         .collect::<Result<Vec<_>, _>>()?;
-                    compare::compare_external(&model, duration, tol, backend.into(), threads, &frames)
+                    compare::compare_external(
+                        &model,
+                        duration,
+                        tol,
+                        backend.into(),
+                        threads,
+                        &frames,
+                    )
                 }
             };
             let report = match result {
@@ -155,24 +176,45 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     return Ok(ExitCode::from(2));
                 }
             };
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
+            let out_dir =
+                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
             compare::write_report(&report, &out_dir).context("writing the comparison")?;
             compare::write_png(&report, &out_dir).context("writing compare.png")?;
-            println!("{}
-  outputs in {}", report.verdict(), out_dir.display());
-            Ok(if report.pass { ExitCode::SUCCESS } else { ExitCode::from(4) })
+            println!(
+                "{}
+  outputs in {}",
+                report.verdict(),
+                out_dir.display()
+            );
+            Ok(if report.pass {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(4)
+            })
         }
-        Command::Bench { which: BenchCommand::Accuracy { out, quick } } => {
+        Command::Bench {
+            which: BenchCommand::Accuracy { out, quick },
+        } => {
             use mixdem::experiments::accuracy;
-            let sweep = if quick { accuracy::Sweep::quick() } else { accuracy::Sweep::full() };
-            eprintln!("case                          backend  dt/stable  skin/d   error      wall_s");
+            let sweep = if quick {
+                accuracy::Sweep::quick()
+            } else {
+                accuracy::Sweep::full()
+            };
+            eprintln!(
+                "case                          backend  dt/stable  skin/d   error      wall_s"
+            );
             let rows = accuracy::run_sweep(&sweep, |r| {
                 eprintln!(
                     "{:<30}{:<9}{:<11}{:<9}{:<11.3e}{:.2}{}",
                     r.case,
                     r.backend,
                     r.safety,
-                    if r.skin_over_d.is_nan() { "-".to_string() } else { r.skin_over_d.to_string() },
+                    if r.skin_over_d.is_nan() {
+                        "-".to_string()
+                    } else {
+                        r.skin_over_d.to_string()
+                    },
                     r.error,
                     r.wall_s,
                     if r.default { "  (default)" } else { "" }
@@ -180,7 +222,11 @@ fn real_main() -> anyhow::Result<ExitCode> {
             });
             accuracy::write_csv(&rows, &out).context("writing accuracy.csv")?;
             accuracy::write_png(&rows, &out).context("writing accuracy.png")?;
-            println!("wrote {} and {}", out.join("accuracy.csv").display(), out.join("accuracy.png").display());
+            println!(
+                "wrote {} and {}",
+                out.join("accuracy.csv").display(),
+                out.join("accuracy.png").display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenario: path } => match scenario::load_path(&path) {
@@ -199,7 +245,15 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 Ok(ExitCode::from(2))
             }
         },
-        Command::Run { scenario: path, out, backend, duration, quiet, threads, allow_unstable } => {
+        Command::Run {
+            scenario: path,
+            out,
+            backend,
+            duration,
+            quiet,
+            threads,
+            allow_unstable,
+        } => {
             let model = match scenario::load_path(&path) {
                 Ok(m) => m,
                 Err(e) => {

@@ -4,7 +4,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn mixdem(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mixdem")).args(args).output().expect("mixdem runs")
+    Command::new(env!("CARGO_BIN_EXE_mixdem"))
+        .args(args)
+        .output()
+        .expect("mixdem runs")
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
@@ -19,7 +22,10 @@ fn stderr(o: &Output) -> String {
 }
 
 fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p).to_string_lossy().into_owned()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(p)
+        .to_string_lossy()
+        .into_owned()
 }
 
 /// Rows of a CSV file as (header, rows of f64).
@@ -27,7 +33,9 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
     (header, rows)
 }
 
@@ -36,19 +44,37 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 #[test]
 fn settle_scenario_runs_and_comes_to_rest() {
     let out = tmp_dir("settle");
-    let o = mixdem(&["run", &repo("scenarios/settle.json"), "--out", out.to_str().unwrap(), "--quiet"]);
+    let o = mixdem(&[
+        "run",
+        &repo("scenarios/settle.json"),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
     assert_eq!(run["status"], "completed");
     assert!(run["dt"]["dt_s"].as_f64().unwrap() > 0.0);
     let (header, rows) = read_csv(&out.join("summary.csv"));
-    for col in ["t_s", "ke_trans_J", "ke_rot_J", "pe_grav_J", "contacts", "max_overlap_over_d", "coordination"] {
+    for col in [
+        "t_s",
+        "ke_trans_J",
+        "ke_rot_J",
+        "pe_grav_J",
+        "contacts",
+        "max_overlap_over_d",
+        "coordination",
+    ] {
         assert!(header.iter().any(|h| h == col), "summary.csv lacks {col}");
     }
     let ke = |r: &Vec<f64>| r[2] + r[3];
     let peak = rows.iter().map(ke).fold(0.0, f64::max);
     let last = ke(rows.last().unwrap());
-    assert!(peak > 0.0 && last < 1e-3 * peak, "KE final {last} vs peak {peak}");
+    assert!(
+        peak > 0.0 && last < 1e-3 * peak,
+        "KE final {last} vs peak {peak}"
+    );
     let snaps = std::fs::read_dir(out.join("particles")).unwrap().count();
     assert_eq!(snaps, rows.len(), "one particle snapshot per summary row");
     let (ph, prow) = read_csv(&out.join("particles/000000.csv"));
@@ -61,7 +87,11 @@ fn settle_scenario_runs_and_comes_to_rest() {
 fn check_reports_syntax_error_with_line_and_column() {
     let d = tmp_dir("syntax");
     let f = d.join("bad.json");
-    std::fs::write(&f, "{\n  \"version\": 1,\n  \"materials\": [\n    {\"name\": \"a\" \"young_pa\": 1}\n  ]\n}\n").unwrap();
+    std::fs::write(
+        &f,
+        "{\n  \"version\": 1,\n  \"materials\": [\n    {\"name\": \"a\" \"young_pa\": 1}\n  ]\n}\n",
+    )
+    .unwrap();
     let o = mixdem(&["check", f.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let msg = stderr(&o);
@@ -74,9 +104,21 @@ fn check_names_unknown_and_out_of_range_fields() {
     let good = std::fs::read_to_string(repo("tests/scenarios/cli/drop.json")).unwrap();
     let d = tmp_dir("fields");
     for (name, text, expect) in [
-        ("unknown", good.replace("\"poisson\"", "\"poison\""), "poison"),
-        ("range", good.replace("\"poisson\": 0.3", "\"poisson\": 0.7"), "materials[0].poisson"),
-        ("duration", good.replace("\"duration_s\": 0.05", "\"duration_s\": 0"), "run.duration_s"),
+        (
+            "unknown",
+            good.replace("\"poisson\"", "\"poison\""),
+            "poison",
+        ),
+        (
+            "range",
+            good.replace("\"poisson\": 0.3", "\"poisson\": 0.7"),
+            "materials[0].poisson",
+        ),
+        (
+            "duration",
+            good.replace("\"duration_s\": 0.05", "\"duration_s\": 0"),
+            "run.duration_s",
+        ),
     ] {
         let f = d.join(format!("{name}.json"));
         std::fs::write(&f, text).unwrap();
@@ -95,27 +137,63 @@ fn check_names_unknown_and_out_of_range_fields() {
 fn unstable_time_step_is_refused_or_stopped() {
     let d = tmp_dir("unstable");
     let probe = d.join("probe");
-    let o = mixdem(&["run", &repo("tests/scenarios/cli/drop.json"), "--out", probe.to_str().unwrap(), "--quiet", "--duration", "0.001"]);
+    let o = mixdem(&[
+        "run",
+        &repo("tests/scenarios/cli/drop.json"),
+        "--out",
+        probe.to_str().unwrap(),
+        "--quiet",
+        "--duration",
+        "0.001",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(probe.join("run.json")).unwrap()).unwrap();
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(probe.join("run.json")).unwrap()).unwrap();
     let limit = run["dt"]["limits"]["stability_s"].as_f64().unwrap();
     let good = std::fs::read_to_string(repo("tests/scenarios/cli/drop.json")).unwrap();
     let f = d.join("fast.json");
     let dt = 3.0 * limit;
-    std::fs::write(&f, good.replace("\"duration_s\": 0.05", &format!("\"duration_s\": 0.05, \"dt_s\": {dt:e}"))).unwrap();
+    std::fs::write(
+        &f,
+        good.replace(
+            "\"duration_s\": 0.05",
+            &format!("\"duration_s\": 0.05, \"dt_s\": {dt:e}"),
+        ),
+    )
+    .unwrap();
 
-    let o = mixdem(&["run", f.to_str().unwrap(), "--out", d.join("refused").to_str().unwrap(), "--quiet"]);
+    let o = mixdem(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        d.join("refused").to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("stability limit"), "{}", stderr(&o));
 
     let out = d.join("stopped");
-    let o = mixdem(&["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--allow-unstable"]);
+    let o = mixdem(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--allow-unstable",
+    ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let msg = stderr(&o);
-    assert!(msg.contains("overlap") || msg.contains("non-finite"), "{msg}");
+    assert!(
+        msg.contains("overlap") || msg.contains("non-finite"),
+        "{msg}"
+    );
     assert!(msg.contains("stability limit"), "{msg}");
-    let run: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
     assert_eq!(run["status"], "unstable");
     let text = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    assert!(!text.to_lowercase().contains("nan") && !text.contains("inf"), "{text}");
+    assert!(
+        !text.to_lowercase().contains("nan") && !text.contains("inf"),
+        "{text}"
+    );
 }

@@ -14,9 +14,9 @@
 mod common;
 
 use common::*;
+use mixdem::contact::PairGeometry;
 use mixdem::contact::normal::hertz::contact_time;
 use mixdem::contact::pair::effective_young;
-use mixdem::contact::PairGeometry;
 use mixdem::math::{Rng, Vec3};
 use mixdem::model::*;
 
@@ -45,7 +45,11 @@ fn elastic_gas_in_a_box_conserves_kinetic_energy() {
                     (j as f64 + 0.5) * L / ny as f64,
                     (k as f64 + 0.5) * L / nz as f64,
                 );
-                let v = Vec3::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
+                let v = Vec3::new(
+                    rng.range(-0.5, 0.5),
+                    rng.range(-0.5, 0.5),
+                    rng.range(-0.5, 0.5),
+                );
                 g.push(R, 0, 0, x, v);
             }
         }
@@ -55,8 +59,16 @@ fn elastic_gas_in_a_box_conserves_kinetic_energy() {
     let v_max = g.velocity.iter().map(|v| v.length()).fold(0.0, f64::max);
     let m = sphere_mass(R, RHO);
     let e_star = effective_young(&mat, &mat);
-    let pair = PairGeometry { r_eff: 0.5 * R, m_eff: 0.5 * m, i_roll: 0.0 };
-    let wall = PairGeometry { r_eff: R, m_eff: m, i_roll: 0.0 };
+    let pair = PairGeometry {
+        r_eff: 0.5 * R,
+        m_eff: 0.5 * m,
+        i_roll: 0.0,
+    };
+    let wall = PairGeometry {
+        r_eff: R,
+        m_eff: m,
+        i_roll: 0.0,
+    };
     let t_c = contact_time(e_star, &pair, 2.0 * v_max).min(contact_time(e_star, &wall, v_max));
     let dt = t_c / 50.0;
 
@@ -99,17 +111,33 @@ fn elastic_gas_in_a_box_conserves_kinetic_energy() {
             max_dev = max_dev.max((sim.state.ke_trans() - e0).abs() / e0);
         }
     }
-    assert!(sim.state.ke_rot() == 0.0, "frictionless grains spin: {}", sim.state.ke_rot());
+    assert!(
+        sim.state.ke_rot() == 0.0,
+        "frictionless grains spin: {}",
+        sim.state.ke_rot()
+    );
     // every grain is still in the box
-    assert!(sim.state.x.iter().all(|p| p.min_element() > 0.0 && p.max_element() < L), "a grain left the box");
+    assert!(
+        sim.state
+            .x
+            .iter()
+            .all(|p| p.min_element() > 0.0 && p.max_element() < L),
+        "a grain left the box"
+    );
     println!(
         "dt = {dt:.3e} s (t_c = {t_c:.3e} s), {steps} steps = {:.3} s: {starts} grain–grain contacts started, \
          {wall_steps} steps with a wall contact, {samples} contact-free samples {per_tenth:?}, max |ΔE|/E0 = {max_dev:.3e}",
         sim.state.time
     );
     assert!(starts >= 300, "only {starts} grain–grain collisions");
-    assert!(wall_steps > 1000, "only {wall_steps} steps with wall contacts");
-    assert!(per_tenth.iter().all(|&k| k >= 50), "contact-free samples per tenth of the run: {per_tenth:?}");
+    assert!(
+        wall_steps > 1000,
+        "only {wall_steps} steps with wall contacts"
+    );
+    assert!(
+        per_tenth.iter().all(|&k| k >= 50),
+        "contact-free samples per tenth of the run: {per_tenth:?}"
+    );
     // the brief's bound: 1e-3 relative over 1e5 steps
     assert!(max_dev <= 1e-3, "max |ΔE|/E0 = {max_dev}");
 }

@@ -6,16 +6,27 @@ mod common;
 use common::*;
 use mixdem::contact::damping;
 use mixdem::experiments::cases::{self, Impact};
-use mixdem::run::BackendKind;
 use mixdem::model::*;
+use mixdem::run::BackendKind;
 
 /// One head-on impact on the Rapier backend (see `experiments::cases::impact`).
-fn impact(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall: bool, dt: f64) -> Impact {
+fn impact(
+    materials: Vec<Material>,
+    laws: ContactLaws,
+    r: f64,
+    v: f64,
+    wall: bool,
+    dt: f64,
+) -> Impact {
     cases::impact(materials, laws, r, v, wall, dt, BackendKind::Rapier)
 }
 
 fn hertz_laws(damped: bool, clamp: bool) -> ContactLaws {
-    let n = if damped { NormalLawKind::HertzMindlin } else { NormalLawKind::Hertz };
+    let n = if damped {
+        NormalLawKind::HertzMindlin
+    } else {
+        NormalLawKind::Hertz
+    };
     laws(n, TangentialLawKind::None, clamp)
 }
 
@@ -27,10 +38,45 @@ fn hertz_laws(damped: bool, clamp: bool) -> ContactLaws {
 fn chung_ooi_tests_1_2_elastic_hertz() {
     // (name, E, ν, ρ, R, v, wall, δ_max µm, F_max kN, t_c µs)
     let cases = [
-        ("T1 glass", 48e9, 0.20, 2800.0, 0.010, 10.0, false, 274.1, 10.70, 40.36),
-        ("T1 limestone", 20e9, 0.25, 2500.0, 0.010, 10.0, false, 368.3, 7.108, 54.23),
-        ("T2 Al alloy", 70e9, 0.30, 2699.0, 0.10, 0.2, true, 49.72, 11.37, 732.1),
-        ("T2 Mg alloy", 40e9, 0.35, 1800.0, 0.10, 0.2, true, 52.12, 7.233, 767.5),
+        (
+            "T1 glass", 48e9, 0.20, 2800.0, 0.010, 10.0, false, 274.1, 10.70, 40.36,
+        ),
+        (
+            "T1 limestone",
+            20e9,
+            0.25,
+            2500.0,
+            0.010,
+            10.0,
+            false,
+            368.3,
+            7.108,
+            54.23,
+        ),
+        (
+            "T2 Al alloy",
+            70e9,
+            0.30,
+            2699.0,
+            0.10,
+            0.2,
+            true,
+            49.72,
+            11.37,
+            732.1,
+        ),
+        (
+            "T2 Mg alloy",
+            40e9,
+            0.35,
+            1800.0,
+            0.10,
+            0.2,
+            true,
+            52.12,
+            7.233,
+            767.5,
+        ),
     ];
     for (name, e_mod, nu, rho, r, v, wall, d_ref, f_ref, t_ref) in cases {
         let mats = vec![material("m", e_mod, nu, rho, 1.0, 0.0, 0.0), rigid()];
@@ -38,10 +84,22 @@ fn chung_ooi_tests_1_2_elastic_hertz() {
         let got = impact(mats, hertz_laws(false, true), r, v, wall, dt);
         let rel = |a: f64, b: f64| (a - b).abs() / b;
         assert!(rel(got.e, 1.0) < 2e-3, "{name}: e = {}", got.e);
-        assert!(rel(got.t_c * 1e6, t_ref) < 5e-3, "{name}: t_c = {} µs vs {t_ref}", got.t_c * 1e6);
-        assert!(rel(got.f_max * 1e-3, f_ref) < 5e-3, "{name}: F_max = {} kN vs {f_ref}", got.f_max * 1e-3);
+        assert!(
+            rel(got.t_c * 1e6, t_ref) < 5e-3,
+            "{name}: t_c = {} µs vs {t_ref}",
+            got.t_c * 1e6
+        );
+        assert!(
+            rel(got.f_max * 1e-3, f_ref) < 5e-3,
+            "{name}: F_max = {} kN vs {f_ref}",
+            got.f_max * 1e-3
+        );
         // δ_max is tabulated to 4 digits
-        assert!(rel(got.delta_max * 1e6, d_ref) < 5e-3, "{name}: δ_max = {} µm vs {d_ref}", got.delta_max * 1e6);
+        assert!(
+            rel(got.delta_max * 1e6, d_ref) < 5e-3,
+            "{name}: δ_max = {} µm vs {d_ref}",
+            got.delta_max * 1e6
+        );
     }
 }
 
@@ -50,15 +108,26 @@ fn chung_ooi_tests_1_2_elastic_hertz() {
 /// Also t_c of the elastic case (Al oxide 6.11 µs, cast iron 12.98 µs).
 #[test]
 fn chung_ooi_test_3_restitution_hertz_mindlin() {
-    for (name, e_mod, nu, rho, t_ref) in [("Al oxide", 380e9, 0.23, 4000.0, 6.11), ("cast iron", 100e9, 0.25, 7000.0, 12.98)] {
+    for (name, e_mod, nu, rho, t_ref) in [
+        ("Al oxide", 380e9, 0.23, 4000.0, 6.11),
+        ("cast iron", 100e9, 0.25, 7000.0, 12.98),
+    ] {
         for clamp in [true, false] {
             for e in [0.2, 0.4, 0.6, 0.8, 1.0] {
                 let mats = vec![material("m", e_mod, nu, rho, e, 0.0, 0.0), rigid()];
                 let dt = t_ref * 1e-6 / 50.0;
                 let got = impact(mats, hertz_laws(true, clamp), 0.0025, 3.9, true, dt);
-                assert!((got.e - e).abs() / e < 2e-3, "{name} clamp={clamp}: e = {} vs {e}", got.e);
+                assert!(
+                    (got.e - e).abs() / e < 2e-3,
+                    "{name} clamp={clamp}: e = {} vs {e}",
+                    got.e
+                );
                 if e == 1.0 {
-                    assert!((got.t_c * 1e6 - t_ref).abs() / t_ref < 5e-3, "{name}: t_c = {}", got.t_c * 1e6);
+                    assert!(
+                        (got.t_c * 1e6 - t_ref).abs() / t_ref < 5e-3,
+                        "{name}: t_c = {}",
+                        got.t_c * 1e6
+                    );
                 }
             }
         }
@@ -74,7 +143,11 @@ fn linear_spring_dashpot_restitution_and_duration() {
     for clamp in [true, false] {
         for e in [0.1, 0.3, 0.5, 0.7, 0.9, 1.0] {
             let mats = vec![material("m", 1e7, 0.3, rho, e, 0.0, 0.0)];
-            let l = laws(NormalLawKind::Linear { stiffness_n_m: k }, TangentialLawKind::None, clamp);
+            let l = laws(
+                NormalLawKind::Linear { stiffness_n_m: k },
+                TangentialLawKind::None,
+                clamp,
+            );
             let omega0 = (k / m_eff).sqrt();
             // the law's own contact duration (the dashpot and the clamp change it)
             let zeta = damping::zeta_for(damping::Shape::Linear, e, clamp);
@@ -84,12 +157,20 @@ fn linear_spring_dashpot_restitution_and_duration() {
             // velocity Verlet's O(dt²) error: measured 0.19–0.73% at t_c/50, falling 4× per
             // halving of dt (see restitution_error_is_second_order_in_dt), so 1% there.
             let tol = if e >= 0.5 { 2e-3 } else { 1e-2 };
-            assert!((got.e - e).abs() / e < tol, "clamp={clamp}: e = {} vs {e}", got.e);
+            assert!(
+                (got.e - e).abs() / e < tol,
+                "clamp={clamp}: e = {} vs {e}",
+                got.e
+            );
             if !clamp {
                 let l = e.ln();
                 let zeta = -l / (std::f64::consts::PI.powi(2) + l * l).sqrt();
                 let tc_ref = std::f64::consts::PI / (omega0 * (1.0 - zeta * zeta).sqrt());
-                assert!((got.t_c - tc_ref).abs() / tc_ref < 5e-3, "e={e}: t_c {} vs {tc_ref}", got.t_c);
+                assert!(
+                    (got.t_c - tc_ref).abs() / tc_ref < 5e-3,
+                    "e={e}: t_c {} vs {tc_ref}",
+                    got.t_c
+                );
             }
         }
     }
@@ -102,7 +183,11 @@ fn walton_braun_restitution_and_duration() {
     let m_eff = 0.5 * sphere_mass(r, rho);
     for e in [0.3, 0.5, 0.8] {
         let mats = vec![material("m", 1e7, 0.3, rho, e, 0.0, 0.0)];
-        let l = laws(NormalLawKind::WaltonBraun { k_load_n_m: k1 }, TangentialLawKind::None, true);
+        let l = laws(
+            NormalLawKind::WaltonBraun { k_load_n_m: k1 },
+            TangentialLawKind::None,
+            true,
+        );
         let k2 = k1 / (e * e);
         let tc = 0.5 * std::f64::consts::PI * ((m_eff / k1).sqrt() + (m_eff / k2).sqrt());
         let got = impact(mats, l, r, 0.5, false, tc / 50.0);
@@ -122,13 +207,21 @@ fn generalized_alpha_one_matches_linear_closed_form() {
     for zeta in [0.05, 0.2, 0.4] {
         let c = 2.0 * zeta * (m_eff * k).sqrt();
         let mats = vec![material("m", 1e7, 0.3, rho, 1.0, 0.0, 0.0)];
-        let l = laws(NormalLawKind::Generalized { k, alpha: 1.0, c }, TangentialLawKind::None, false);
+        let l = laws(
+            NormalLawKind::Generalized { k, alpha: 1.0, c },
+            TangentialLawKind::None,
+            false,
+        );
         let tc = std::f64::consts::PI / (k / m_eff).sqrt();
         let got = impact(mats, l, r, 0.5, false, tc / 50.0);
         let e_ref = (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
         // 0.2%, but 1% at ζ = 0.4 (e = 0.25): see the linear test for why
         let tol = if zeta < 0.3 { 2e-3 } else { 1e-2 };
-        assert!((got.e - e_ref).abs() / e_ref < tol, "ζ={zeta}: e = {} vs {e_ref}", got.e);
+        assert!(
+            (got.e - e_ref).abs() / e_ref < tol,
+            "ζ={zeta}: e = {} vs {e_ref}",
+            got.e
+        );
     }
 }
 
@@ -153,12 +246,23 @@ fn restitution_error_is_second_order_in_dt() {
 #[test]
 fn elastic_impact_energy_error_per_collision() {
     let mats = vec![material("m", 48e9, 0.2, 2800.0, 1.0, 0.0, 0.0)];
-    let got = impact(mats, hertz_laws(false, false), 0.01, 10.0, false, 40.36e-6 / 50.0);
+    let got = impact(
+        mats,
+        hertz_laws(false, false),
+        0.01,
+        10.0,
+        false,
+        40.36e-6 / 50.0,
+    );
     assert!(got.de_rel <= 1e-4, "Hertz ΔE/E = {}", got.de_rel);
     let (r, rho, k) = (0.005, 2500.0, 1e4);
     let tc = std::f64::consts::PI / (k / (0.5 * sphere_mass(r, rho))).sqrt();
     let mats = vec![material("m", 1e7, 0.3, rho, 1.0, 0.0, 0.0)];
-    let l = laws(NormalLawKind::Linear { stiffness_n_m: k }, TangentialLawKind::None, false);
+    let l = laws(
+        NormalLawKind::Linear { stiffness_n_m: k },
+        TangentialLawKind::None,
+        false,
+    );
     let got = impact(mats, l, r, 0.5, false, tc / 50.0);
     assert!(got.de_rel <= 1e-4, "linear ΔE/E = {}", got.de_rel);
 }
@@ -177,7 +281,11 @@ fn linear_restitution_error_is_second_order() {
             .iter()
             .map(|n| {
                 let mats = vec![material("m", 1e7, 0.3, rho, e, 0.0, 0.0)];
-                let l = laws(NormalLawKind::Linear { stiffness_n_m: k }, TangentialLawKind::None, clamp);
+                let l = laws(
+                    NormalLawKind::Linear { stiffness_n_m: k },
+                    TangentialLawKind::None,
+                    clamp,
+                );
                 (impact(mats, l, r, 0.5, false, tc / n).e - e).abs()
             })
             .collect();

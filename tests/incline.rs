@@ -62,11 +62,27 @@ fn resting_grain(mu_s: f64, mu_d: f64, mode: FrictionMode, locked: bool) -> Simu
     let grain = material("glass", YOUNG, NU, RHO, 0.5, mu_s, mu_d);
     let floor = material("floor", 1e30, 0.3, 1.0, 0.5, mu_s, mu_d);
     let mut g = GrainSet::default();
-    g.push(R, 0, 0, Vec3::new(0.0, 0.0, R - overlap_eq(m * G)), Vec3::ZERO);
+    g.push(
+        R,
+        0,
+        0,
+        Vec3::new(0.0, 0.0, R - overlap_eq(m * G)),
+        Vec3::ZERO,
+    );
     g.rotation_locked[0] = locked;
-    let mut l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let mut l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     l.friction = mode;
-    let md = model(vec![grain, floor], l, g, vec![plane(Vec3::ZERO, Vec3::Z, 1)], Vec3::new(0.0, 0.0, -G));
+    let md = model(
+        vec![grain, floor],
+        l,
+        g,
+        vec![plane(Vec3::ZERO, Vec3::Z, 1)],
+        Vec3::new(0.0, 0.0, -G),
+    );
     let mut sim = rapier_sim(&md, time_step());
     // a short settle with vertical gravity (the start is already the equilibrium)
     for _ in 0..200 {
@@ -115,13 +131,26 @@ fn rolling_without_slip_below_the_friction_limit() {
     for deg in [10.0f64, 20.0, 30.0] {
         let theta = deg.to_radians();
         assert!(theta.tan() < 3.5 * 0.5);
-        let mut sim = resting_grain(0.5, 0.5, FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 }, false);
+        let mut sim = resting_grain(
+            0.5,
+            0.5,
+            FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
+            false,
+        );
         sim.integrator.gravity = tilted(theta);
         let (a, alpha) = accelerations(&mut sim, 0.02, 0.2);
         let a_ref = 5.0 / 7.0 * G * theta.sin();
-        println!("rolling θ={deg}°: a = {a:.6} vs {a_ref:.6} ({:.2e}); Rα = {:.6}", rel(a, a_ref), R * alpha);
+        println!(
+            "rolling θ={deg}°: a = {a:.6} vs {a_ref:.6} ({:.2e}); Rα = {:.6}",
+            rel(a, a_ref),
+            R * alpha
+        );
         assert!(rel(a, a_ref) < 0.01, "θ={deg}°: a = {a} vs {a_ref}");
-        assert!(rel(R * alpha, a_ref) < 0.01, "θ={deg}°: Rα = {} vs {a_ref}", R * alpha);
+        assert!(
+            rel(R * alpha, a_ref) < 0.01,
+            "θ={deg}°: Rα = {} vs {a_ref}",
+            R * alpha
+        );
         // no slip: the contact point (lever arm R − δ = z, the centre's height) moves at most
         // at ε = 1e-4 m/s, the speed below which the friction law treats a contact as stuck,
         // while the centre moves at ≈ 0.2…0.7 m/s
@@ -144,10 +173,18 @@ fn sliding_above_the_friction_limit() {
     let (a, alpha) = accelerations(&mut sim, 0.02, 0.2);
     let a_ref = G * (theta.sin() - mu * theta.cos());
     let ra_ref = 2.5 * mu * G * theta.cos();
-    println!("sliding: a = {a:.6} vs {a_ref:.6} ({:.2e}); Rα = {:.6} vs {ra_ref:.6} ({:.2e})",
-        rel(a, a_ref), R * alpha, rel(R * alpha, ra_ref));
+    println!(
+        "sliding: a = {a:.6} vs {a_ref:.6} ({:.2e}); Rα = {:.6} vs {ra_ref:.6} ({:.2e})",
+        rel(a, a_ref),
+        R * alpha,
+        rel(R * alpha, ra_ref)
+    );
     assert!(rel(a, a_ref) < 0.01, "a = {a} vs {a_ref}");
-    assert!(rel(R * alpha, ra_ref) < 0.01, "Rα = {} vs {ra_ref}", R * alpha);
+    assert!(
+        rel(R * alpha, ra_ref) < 0.01,
+        "Rα = {} vs {ra_ref}",
+        R * alpha
+    );
     // and it does slip: contact-point speed v − Rω grows
     let slip = sim.state.v[0].x - R * sim.state.w[0].y;
     assert!(slip > 0.1, "slip speed {slip}");
@@ -181,14 +218,21 @@ fn static_dynamic_hysteresis(mode: FrictionMode) {
     // elastic creep of the Mindlin spring: ξ = F_t/k_t at the tilted load
     let d_t = overlap_eq(m * G * theta.cos());
     let creep = m * G * theta.sin() / (8.0 * g_star() * (R * d_t).sqrt());
-    println!("{mode:?} at rest: Δx = {dx:.4e} m, creep F_t/k_t = {creep:.4e} m, v = {:.3e}", sim.state.v[0].x);
+    println!(
+        "{mode:?} at rest: Δx = {dx:.4e} m, creep F_t/k_t = {creep:.4e} m, v = {:.3e}",
+        sim.state.v[0].x
+    );
     // below 2× the creep (the brief's bound): a sliding block would have moved by
     // ½ a t² ≈ 3 cm in 0.2 s
     assert!(dx.abs() < 2.0 * creep, "Δx = {dx} vs creep {creep}");
     // in equilibrium the displacement is the spring's, exactly F_t/k_t; 5% covers what is
     // left of the transient
     assert!(rel(dx, creep) < 0.05, "Δx = {dx} vs creep {creep}");
-    assert!(sim.state.v[0].x.abs() < 1e-6, "still moving: v = {}", sim.state.v[0].x);
+    assert!(
+        sim.state.v[0].x.abs() < 1e-6,
+        "still moving: v = {}",
+        sim.state.v[0].x
+    );
 
     // Pushed: the same block given v_x = 0.2 m/s at the tilt keeps sliding, at
     // a = g(sin θ − μ_d cos θ), within 1% (fit 0.02–0.2 s after the push).
@@ -197,7 +241,10 @@ fn static_dynamic_hysteresis(mode: FrictionMode) {
     sim.state.v[0].x = 0.2;
     let (a, _) = accelerations(&mut sim, 0.02, 0.2);
     let a_ref = G * (theta.sin() - mu_d * theta.cos());
-    println!("{mode:?} pushed: a = {a:.6} vs {a_ref:.6} ({:.2e})", rel(a, a_ref));
+    println!(
+        "{mode:?} pushed: a = {a:.6} vs {a_ref:.6} ({:.2e})",
+        rel(a, a_ref)
+    );
     assert!(rel(a, a_ref) < 0.01, "a = {a} vs {a_ref}");
     assert_eq!(sim.state.w[0], Vec3::ZERO, "rotation is locked");
 }

@@ -5,7 +5,9 @@ mod common;
 use common::*;
 
 fn bits(v: &[mixdem::math::Vec3]) -> Vec<[u64; 3]> {
-    v.iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect()
+    v.iter()
+        .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+        .collect()
 }
 
 /// Kernel results are bit-identical for 1 and 2 threads: every pair is evaluated into its
@@ -20,7 +22,11 @@ fn kernel_is_bit_identical_for_any_thread_count() {
         a.step();
         b.step();
     }
-    assert!(a.stats().grain_contacts > 300, "the bed must be in contact: {:?}", a.stats());
+    assert!(
+        a.stats().grain_contacts > 300,
+        "the bed must be in contact: {:?}",
+        a.stats()
+    );
     assert_eq!(bits(&a.state.x), bits(&b.state.x));
     assert_eq!(bits(&a.state.v), bits(&b.state.v));
     assert_eq!(bits(&a.state.w), bits(&b.state.w));
@@ -43,7 +49,14 @@ fn kernel_matches_rapier_over_100_steps() {
         assert_eq!(a.stats().grain_contacts, b.stats().grain_contacts);
         assert_eq!(a.stats().wall_contacts, b.stats().wall_contacts);
         let n = a.state.len() as f64;
-        let ms: f64 = a.state.x.iter().zip(&b.state.x).map(|(p, q)| (*p - *q).length_squared()).sum::<f64>() / n;
+        let ms: f64 = a
+            .state
+            .x
+            .iter()
+            .zip(&b.state.x)
+            .map(|(p, q)| (*p - *q).length_squared())
+            .sum::<f64>()
+            / n;
         max_rms = max_rms.max(ms.sqrt() / d);
     }
     assert!(a.stats().grain_contacts > 50, "{:?}", a.stats());
@@ -58,8 +71,24 @@ fn impact_is_identical_on_both_backends() {
     use mixdem::run::BackendKind;
     let mats = || vec![material("m", 380e9, 0.23, 4000.0, 0.5, 0.0, 0.0), rigid()];
     let l = || laws(NormalLawKind::HertzMindlin, TangentialLawKind::None, true);
-    let a = impact(mats(), l(), 0.0025, 3.9, true, 6.11e-6 / 50.0, BackendKind::Rapier);
-    let b = impact(mats(), l(), 0.0025, 3.9, true, 6.11e-6 / 50.0, BackendKind::Kernel);
+    let a = impact(
+        mats(),
+        l(),
+        0.0025,
+        3.9,
+        true,
+        6.11e-6 / 50.0,
+        BackendKind::Rapier,
+    );
+    let b = impact(
+        mats(),
+        l(),
+        0.0025,
+        3.9,
+        true,
+        6.11e-6 / 50.0,
+        BackendKind::Kernel,
+    );
     assert_eq!(a.e.to_bits(), b.e.to_bits());
     assert_eq!(a.f_max.to_bits(), b.f_max.to_bits());
 }
@@ -74,10 +103,19 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
     use mixdem::model::{GrainSet, NormalLawKind, TangentialLawKind, Wall, WallShape};
     use mixdem::run::BackendKind;
     let (radius, r, omega) = (0.05, 0.005, 0.5);
-    let mats = vec![material("glass", 1e7, 0.3, 2500.0, 0.5, 0.5, 0.5), material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.5)];
+    let mats = vec![
+        material("glass", 1e7, 0.3, 2500.0, 0.5, 0.5, 0.5),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.5),
+    ];
     let mut g = GrainSet::default();
     let delta = 2e-6;
-    g.push(r, 0, 0, Vec3::new(0.0, 0.01, -(radius - r + delta)), Vec3::ZERO);
+    g.push(
+        r,
+        0,
+        0,
+        Vec3::new(0.0, 0.01, -(radius - r + delta)),
+        Vec3::ZERO,
+    );
     let drum = Wall {
         name: "drum".into(),
         material: 1,
@@ -91,7 +129,17 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
             angular_velocity_rad_s: omega,
         },
     };
-    let m = model(mats, laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true), g, vec![drum], Vec3::new(0.0, 0.0, -9.81));
+    let m = model(
+        mats,
+        laws(
+            NormalLawKind::HertzMindlin,
+            TangentialLawKind::Mindlin,
+            true,
+        ),
+        g,
+        vec![drum],
+        Vec3::new(0.0, 0.0, -9.81),
+    );
     for b in [BackendKind::Rapier, BackendKind::Kernel] {
         let mut s = mixdem::experiments::build::sim(&m, b, auto_dt(&m), Some(1), None);
         // the grain also rocks like a pendulum about the bottom (period
@@ -106,6 +154,9 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
         }
         let expect = omega * radius / r;
         let got = sum / n as f64;
-        assert!((got - expect).abs() / expect < 0.01, "{b:?}: ω_y = {got} vs {expect}");
+        assert!(
+            (got - expect).abs() / expect < 0.01,
+            "{b:?}: ω_y = {got} vs {expect}"
+        );
     }
 }

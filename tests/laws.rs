@@ -3,7 +3,7 @@
 
 use mixdem::contact::normal::{Hertz, LinearSpringDashpot, NormalLaw, WaltonBraun};
 use mixdem::contact::rolling::{ConstantTorque, RollingLaw, SpringDashpot};
-use mixdem::contact::tangential::{rotate_into_plane, Coulomb, LinearSpring, TangentialLaw};
+use mixdem::contact::tangential::{Coulomb, LinearSpring, TangentialLaw, rotate_into_plane};
 use mixdem::contact::{ContactState, Kinematics, PairGeometry};
 use mixdem::math::Vec3;
 use mixdem::model::FrictionMode;
@@ -21,7 +21,11 @@ fn kin(overlap: f64) -> Kinematics {
     }
 }
 
-const GEO: PairGeometry = PairGeometry { r_eff: 0.005, m_eff: 1e-3, i_roll: 1e-8 };
+const GEO: PairGeometry = PairGeometry {
+    r_eff: 0.005,
+    m_eff: 1e-3,
+    i_roll: 1e-8,
+};
 
 /// Hertz force is −dU/dδ of U = (8/15) E* √R* δ^{5/2}, and its stiffness is dF/dδ
 /// (central differences, relative error O(h²) ≈ 1e-8).
@@ -35,7 +39,9 @@ fn hertz_force_is_gradient_of_energy() {
         let f = law.force(&GEO, &kin(d), &mut s);
         let du = (u(d + h) - u(d - h)) / (2.0 * h);
         assert!((f.total() - du).abs() / du < 1e-6, "δ={d}");
-        let df = (law.force(&GEO, &kin(d + h), &mut s).total() - law.force(&GEO, &kin(d - h), &mut s).total()) / (2.0 * h);
+        let df = (law.force(&GEO, &kin(d + h), &mut s).total()
+            - law.force(&GEO, &kin(d - h), &mut s).total())
+            / (2.0 * h);
         assert!((f.stiffness - df).abs() / df < 1e-6);
     }
 }
@@ -44,7 +50,10 @@ fn hertz_force_is_gradient_of_energy() {
 /// k1 line, never attractive.
 #[test]
 fn walton_braun_latches() {
-    let law = WaltonBraun { k_load: 1.0, k_unload: 4.0 };
+    let law = WaltonBraun {
+        k_load: 1.0,
+        k_unload: 4.0,
+    };
     let mut s = ContactState::default();
     assert_eq!(law.force(&kin(1.0), &mut s).total(), 1.0);
     assert!((law.force(&kin(0.9), &mut s).total() - 4.0 * (0.9 - 0.75)).abs() < 1e-12);
@@ -71,7 +80,10 @@ fn spring_rotation_keeps_length_in_plane() {
 #[test]
 fn static_dynamic_friction_transitions() {
     let friction = Coulomb::new(0.6, 0.3, &FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 });
-    let law = TangentialLaw::Spring(LinearSpring { k: 1000.0, zeta: 0.0 });
+    let law = TangentialLaw::Spring(LinearSpring {
+        k: 1000.0,
+        zeta: 0.0,
+    });
     let fn_n = 1.0;
     let mut s = ContactState::default();
     let mut k = kin(1e-5);
@@ -92,14 +104,20 @@ fn static_dynamic_friction_transitions() {
     k.v_t = Vec3::new(5e-5, 0.0, 0.0);
     k.dxi_t = Vec3::new(2.5e-4, 0.0, 0.0);
     let f = law.force(&GEO, &k, fn_n, &friction, &mut s);
-    assert!(!s.sliding && (f.length() - 0.55).abs() < 1e-9, "{f:?} {s:?}");
+    assert!(
+        !s.sliding && (f.length() - 0.55).abs() < 1e-9,
+        "{f:?} {s:?}"
+    );
 }
 
 /// The paper's variant: μ_s only while the grains move at ε or less.
 #[test]
 fn grain_speed_friction_variant() {
     let friction = Coulomb::new(0.6, 0.3, &FrictionMode::GrainSpeed { epsilon_m_s: 1e-3 });
-    let law = TangentialLaw::Spring(LinearSpring { k: 1000.0, zeta: 0.0 });
+    let law = TangentialLaw::Spring(LinearSpring {
+        k: 1000.0,
+        zeta: 0.0,
+    });
     let mut k = kin(1e-5);
     k.dxi_t = Vec3::new(5e-4, 0.0, 0.0);
     let mut s = ContactState::default();
@@ -119,9 +137,15 @@ fn rolling_torques() {
     let mut s = ContactState::default();
     k.w_rel = Vec3::new(0.0, 3.0, 7.0); // the z part is twist about the normal
     let m = law.torque(&GEO, &k, 2.0, 1e4, &mut s);
-    assert!((m - Vec3::new(0.0, -0.1 * GEO.r_eff * 2.0, 0.0)).length() < 1e-15, "{m:?}");
+    assert!(
+        (m - Vec3::new(0.0, -0.1 * GEO.r_eff * 2.0, 0.0)).length() < 1e-15,
+        "{m:?}"
+    );
 
-    let law = RollingLaw::SpringDashpot(SpringDashpot { mu_r: 0.1, damping: 0.0 });
+    let law = RollingLaw::SpringDashpot(SpringDashpot {
+        mu_r: 0.1,
+        damping: 0.0,
+    });
     let kn = 1e4;
     let kr = 2.25 * kn * 0.01 * GEO.r_eff * GEO.r_eff;
     let mut s = ContactState::default();

@@ -37,13 +37,18 @@ fn time_step() -> f64 {
     let m = sphere_mass(R, RHO);
     let a = (R * overlap_eq()).sqrt();
     let g_star = YOUNG / (2.0 * (1.0 + NU)) / (2.0 - NU);
-    let w = (2.0 * e_star() * a / m).sqrt().max((3.5 * 8.0 * g_star * a / m).sqrt());
+    let w = (2.0 * e_star() * a / m)
+        .sqrt()
+        .max((3.5 * 8.0 * g_star * a / m).sqrt());
     std::f64::consts::PI / w / 100.0
 }
 
 fn mesh(vertices: &[[f64; 2]], triangles: &[[u32; 3]]) -> Arc<TriMeshData> {
     let m = TriMeshData {
-        vertices: vertices.iter().map(|v| Vec3::new(v[0], v[1], 0.0)).collect(),
+        vertices: vertices
+            .iter()
+            .map(|v| Vec3::new(v[0], v[1], 0.0))
+            .collect(),
         triangles: triangles.to_vec(),
     };
     // counter-clockwise seen from above (+z): the grains' side
@@ -56,18 +61,30 @@ fn mesh(vertices: &[[f64; 2]], triangles: &[[u32; 3]]) -> Arc<TriMeshData> {
 
 /// The square [-0.5, 0.5]² split along the diagonal y = x: triangles 0 (below it) and 1.
 fn diagonal_square() -> Arc<TriMeshData> {
-    mesh(&[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], &[[0, 1, 2], [0, 2, 3]])
+    mesh(
+        &[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
+        &[[0, 1, 2], [0, 2, 3]],
+    )
 }
 
 /// A rhombus whose two triangles share the edge x = 0, |y| ≤ 0.5: triangle 0 is x < 0.
 fn rhombus_x0() -> Arc<TriMeshData> {
-    mesh(&[[0.0, -0.5], [0.0, 0.5], [-0.5, 0.0], [0.5, 0.0]], &[[0, 1, 2], [0, 3, 1]])
+    mesh(
+        &[[0.0, -0.5], [0.0, 0.5], [-0.5, 0.0], [0.5, 0.0]],
+        &[[0, 1, 2], [0, 3, 1]],
+    )
 }
 
 /// The square split along both diagonals: four triangles around the vertex (0, 0).
 fn fan_square() -> Arc<TriMeshData> {
     mesh(
-        &[[0.0, 0.0], [-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
+        &[
+            [0.0, 0.0],
+            [-0.5, -0.5],
+            [0.5, -0.5],
+            [0.5, 0.5],
+            [-0.5, 0.5],
+        ],
         &[[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1]],
     )
 }
@@ -81,16 +98,32 @@ fn sim_on(floor: Option<Arc<TriMeshData>>, x: Vec3, v: Vec3, w: Vec3, gravity: V
     g.angular_velocity[0] = w;
     let wall = match floor {
         None => plane(Vec3::ZERO, Vec3::Z, 1),
-        Some(mesh) => Wall { name: "mesh".into(), material: 1, shape: WallShape::Mesh { mesh, source: "in code".into() } },
+        Some(mesh) => Wall {
+            name: "mesh".into(),
+            material: 1,
+            shape: WallShape::Mesh {
+                mesh,
+                source: "in code".into(),
+            },
+        },
     };
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     let md = model(vec![grain, rigid], l, g, vec![wall], gravity);
     rapier_sim(&md, time_step())
 }
 
 /// Which triangle of a mesh floor (wall 0) carries grain 0's contact now.
 fn contact_triangle(sim: &Simulation, n_tri: u32) -> Option<u32> {
-    (0..n_tri).find(|&t| sim.interactions.history.get(&ContactKey::wall(0, 0, t)).is_some())
+    (0..n_tri).find(|&t| {
+        sim.interactions
+            .history
+            .get(&ContactKey::wall(0, 0, t))
+            .is_some()
+    })
 }
 
 #[derive(Debug)]
@@ -104,20 +137,42 @@ struct Comparison {
 }
 
 /// Step a mesh run and a plane run from the same start for `steps` steps, side by side.
-fn compare(floor: Arc<TriMeshData>, x: Vec3, v: Vec3, w: Vec3, gravity: Vec3, steps: usize) -> (Comparison, Simulation) {
+fn compare(
+    floor: Arc<TriMeshData>,
+    x: Vec3,
+    v: Vec3,
+    w: Vec3,
+    gravity: Vec3,
+    steps: usize,
+) -> (Comparison, Simulation) {
     let n_tri = floor.triangles.len() as u32;
     let mut on_mesh = sim_on(Some(floor), x, v, w, gravity);
     let mut on_plane = sim_on(None, x, v, w, gravity);
     let weight = sphere_mass(R, RHO) * G;
-    let mut c = Comparison { dx: 0.0, df: 0.0, triangles: Vec::new() };
+    let mut c = Comparison {
+        dx: 0.0,
+        df: 0.0,
+        triangles: Vec::new(),
+    };
     for _ in 0..steps {
         on_mesh.step();
         on_plane.step();
-        assert_eq!(on_mesh.stats().wall_contacts, 1, "t = {}: mesh contacts", on_mesh.state.time);
-        assert_eq!(on_plane.stats().wall_contacts, 1, "t = {}: plane contacts", on_plane.state.time);
+        assert_eq!(
+            on_mesh.stats().wall_contacts,
+            1,
+            "t = {}: mesh contacts",
+            on_mesh.state.time
+        );
+        assert_eq!(
+            on_plane.stats().wall_contacts,
+            1,
+            "t = {}: plane contacts",
+            on_plane.state.time
+        );
         let d = on_mesh.state.x[0] - on_plane.state.x[0];
         c.dx = c.dx.max(d.abs().max_element());
-        c.df = c.df.max((on_mesh.state.f[0] - on_plane.state.f[0]).length() / weight);
+        c.df =
+            c.df.max((on_mesh.state.f[0] - on_plane.state.f[0]).length() / weight);
         let t = contact_triangle(&on_mesh, n_tri).expect("a mesh contact");
         if !c.triangles.contains(&t) {
             c.triangles.push(t);
@@ -145,15 +200,37 @@ fn rolling_across_the_shared_edge_matches_the_plane() {
     let start_z = R - d;
     // (name, floor, path y, signed side of the edge, triangles from start to end)
     for (name, floor, y, side, tris) in [
-        ("diagonal", diagonal_square(), 0.05, (|p: Vec3| p.x - p.y) as fn(Vec3) -> f64, [1, 0]),
+        (
+            "diagonal",
+            diagonal_square(),
+            0.05,
+            (|p: Vec3| p.x - p.y) as fn(Vec3) -> f64,
+            [1, 0],
+        ),
         ("x = 0 edge", rhombus_x0(), 0.01, |p: Vec3| p.x, [0, 1]),
     ] {
         let x0 = Vec3::new(-0.05, y, start_z);
         let steps = (0.25 / time_step()) as usize; // 12.5 cm of rolling
-        let (c, sim) = compare(floor, x0, Vec3::new(v, 0.0, 0.0), Vec3::new(0.0, v / (R - d), 0.0), Vec3::new(0.0, 0.0, -G), steps);
-        println!("{name}: max |Δx| = {:.3e} m, max |ΔF|/mg = {:.3e}, triangles {:?}, end x = {:.4}", c.dx, c.df, c.triangles, sim.state.x[0].x);
-        assert!(side(x0) < 0.0 && side(sim.state.x[0]) > 0.0, "{name}: did not cross the edge");
-        assert_eq!(c.triangles, tris, "{name}: the contact should move from one triangle to the other");
+        let (c, sim) = compare(
+            floor,
+            x0,
+            Vec3::new(v, 0.0, 0.0),
+            Vec3::new(0.0, v / (R - d), 0.0),
+            Vec3::new(0.0, 0.0, -G),
+            steps,
+        );
+        println!(
+            "{name}: max |Δx| = {:.3e} m, max |ΔF|/mg = {:.3e}, triangles {:?}, end x = {:.4}",
+            c.dx, c.df, c.triangles, sim.state.x[0].x
+        );
+        assert!(
+            side(x0) < 0.0 && side(sim.state.x[0]) > 0.0,
+            "{name}: did not cross the edge"
+        );
+        assert_eq!(
+            c.triangles, tris,
+            "{name}: the contact should move from one triangle to the other"
+        );
         assert!(c.dx < 1e-6, "{name}: max |Δx| = {} m", c.dx);
         assert!(c.df < 0.01, "{name}: max |ΔF|/mg = {}", c.df);
     }
@@ -178,7 +255,10 @@ fn rolling_down_an_incline_across_the_shared_edge_matches_the_plane() {
     let x0 = Vec3::new(-0.02, 0.01, R - d);
     let steps = (0.2 / time_step()) as usize;
     let (c, sim) = compare(rhombus_x0(), x0, Vec3::ZERO, Vec3::ZERO, gravity, steps);
-    println!("incline: max |Δx| = {:.3e} m, max |ΔF|/mg = {:.3e}, triangles {:?}, end x = {:.4}", c.dx, c.df, c.triangles, sim.state.x[0].x);
+    println!(
+        "incline: max |Δx| = {:.3e} m, max |ΔF|/mg = {:.3e}, triangles {:?}, end x = {:.4}",
+        c.dx, c.df, c.triangles, sim.state.x[0].x
+    );
     assert!(sim.state.x[0].x > 0.0, "did not cross the edge");
     assert_eq!(c.triangles, vec![0, 1]);
     assert!(c.dx < 1e-6, "max |Δx| = {} m", c.dx);
@@ -195,11 +275,22 @@ fn rolling_down_an_incline_across_the_shared_edge_matches_the_plane() {
 fn resting_on_a_shared_edge_or_vertex_matches_the_plane() {
     let steps = (0.15 / time_step()) as usize;
     let settle = |floor: Option<Arc<TriMeshData>>, x: f64, y: f64| {
-        let mut sim = sim_on(floor, Vec3::new(x, y, R), Vec3::ZERO, Vec3::ZERO, Vec3::new(0.0, 0.0, -G));
+        let mut sim = sim_on(
+            floor,
+            Vec3::new(x, y, R),
+            Vec3::ZERO,
+            Vec3::ZERO,
+            Vec3::new(0.0, 0.0, -G),
+        );
         for _ in 0..steps {
             sim.step();
             if sim.state.time > 1e-3 {
-                assert_eq!(sim.stats().wall_contacts, 1, "at ({x}, {y}), t = {}", sim.state.time);
+                assert_eq!(
+                    sim.stats().wall_contacts,
+                    1,
+                    "at ({x}, {y}), t = {}",
+                    sim.state.time
+                );
             }
         }
         R - sim.state.x[0].z
@@ -207,7 +298,10 @@ fn resting_on_a_shared_edge_or_vertex_matches_the_plane() {
     let plane_overlap = settle(None, 0.1, 0.1);
     let d_eq = overlap_eq();
     println!("plane: δ = {plane_overlap:.9e} m, δ_eq = {d_eq:.9e} m");
-    assert!((plane_overlap - d_eq).abs() < 1e-6 * d_eq, "plane δ = {plane_overlap} vs {d_eq}");
+    assert!(
+        (plane_overlap - d_eq).abs() < 1e-6 * d_eq,
+        "plane δ = {plane_overlap} vs {d_eq}"
+    );
     for (name, floor, x, y) in [
         ("diagonal edge", diagonal_square(), 0.1, 0.1),
         ("diagonal edge", diagonal_square(), -0.3, -0.3),
@@ -221,6 +315,9 @@ fn resting_on_a_shared_edge_or_vertex_matches_the_plane() {
         let got = settle(Some(floor), x, y);
         let r = (got - plane_overlap).abs() / plane_overlap;
         println!("{name} ({x}, {y}): δ = {got:.9e} m, rel. diff {r:.1e}");
-        assert!(r <= 1e-9, "{name} at ({x}, {y}): δ = {got} vs plane {plane_overlap}");
+        assert!(
+            r <= 1e-9,
+            "{name} at ({x}, {y}): δ = {got} vs plane {plane_overlap}"
+        );
     }
 }

@@ -16,7 +16,11 @@ const R: f64 = 0.005;
 const RHO: f64 = 2500.0;
 
 fn zero_linear() -> ContactLaws {
-    laws(NormalLawKind::Linear { stiffness_n_m: 0.0 }, TangentialLawKind::None, true)
+    laws(
+        NormalLawKind::Linear { stiffness_n_m: 0.0 },
+        TangentialLawKind::None,
+        true,
+    )
 }
 
 /// Two grains on a head-on course along x (±0.5 m/s, no gravity) pass through each other:
@@ -29,8 +33,20 @@ fn grains_pass_through_each_other_unchanged() {
     let v = 0.5;
     let dt = 1e-4; // 50 µm per step each, 1% of R: the overlap lasts 4R/(2v dt) = 200 steps
     let mut g = GrainSet::default();
-    g.push(R, 0, 0, Vec3::new(-2.0 * R, 1e-4, 0.0), Vec3::new(v, 0.0, 0.0));
-    g.push(R, 0, 0, Vec3::new(2.0 * R, -1e-4, 0.0), Vec3::new(-v, 0.0, 0.0));
+    g.push(
+        R,
+        0,
+        0,
+        Vec3::new(-2.0 * R, 1e-4, 0.0),
+        Vec3::new(v, 0.0, 0.0),
+    );
+    g.push(
+        R,
+        0,
+        0,
+        Vec3::new(2.0 * R, -1e-4, 0.0),
+        Vec3::new(-v, 0.0, 0.0),
+    );
     let mats = vec![material("m", 1e7, 0.3, RHO, 1.0, 0.0, 0.0)];
     let md = model(mats, zero_linear(), g, vec![], Vec3::ZERO);
     let mut sim = rapier_sim(&md, dt);
@@ -39,18 +55,35 @@ fn grains_pass_through_each_other_unchanged() {
     for _ in 0..800 {
         sim.step();
         overlapping_steps += sim.stats().grain_contacts;
-        for i in 0..2 {
-            let dv = (sim.state.v[i] - v0[i]).length() / v0[i].length();
-            assert!(dv <= 1e-12, "step {}: grain {i} velocity {} vs {}", sim.state.step, sim.state.v[i], v0[i]);
-            assert!(sim.state.w[i] == Vec3::ZERO, "grain {i} spins: {}", sim.state.w[i]);
+        for (i, v_start) in v0.iter().enumerate() {
+            let dv = (sim.state.v[i] - *v_start).length() / v_start.length();
+            assert!(
+                dv <= 1e-12,
+                "step {}: grain {i} velocity {} vs {}",
+                sim.state.step,
+                sim.state.v[i],
+                v_start
+            );
+            assert!(
+                sim.state.w[i] == Vec3::ZERO,
+                "grain {i} spins: {}",
+                sim.state.w[i]
+            );
         }
     }
     // 800 steps × 50 µm = 4 cm each: they started 2 cm apart, so they crossed
-    assert!(sim.state.x[0].x > sim.state.x[1].x + 2.0 * R, "{:?}", sim.state.x);
+    assert!(
+        sim.state.x[0].x > sim.state.x[1].x + 2.0 * R,
+        "{:?}",
+        sim.state.x
+    );
     // they overlapped (distance < 2R) for 4R/(2v dt) = 200 steps (±1 for the step phase),
     // and our contact code was handed the pair in each of them
     println!("overlapping steps: {overlapping_steps}");
-    assert!(overlapping_steps >= 198, "pair seen overlapping in {overlapping_steps} steps");
+    assert!(
+        overlapping_steps >= 198,
+        "pair seen overlapping in {overlapping_steps} steps"
+    );
 }
 
 /// A grain falls from rest onto the plane z = 0 whose material pair has zero stiffness:
@@ -62,11 +95,18 @@ fn grains_pass_through_each_other_unchanged() {
 fn grain_falls_through_a_zero_stiffness_floor() {
     let g0 = 9.81;
     let hertz_zero = || {
-        let mut l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+        let mut l = laws(
+            NormalLawKind::HertzMindlin,
+            TangentialLawKind::Mindlin,
+            true,
+        );
         l.friction = FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 };
         l
     };
-    let cases: [(&str, ContactLaws, f64); 2] = [("linear k = 0", zero_linear(), 1e7), ("Hertz, floor E = 0", hertz_zero(), 0.0)];
+    let cases: [(&str, ContactLaws, f64); 2] = [
+        ("linear k = 0", zero_linear(), 1e7),
+        ("Hertz, floor E = 0", hertz_zero(), 0.0),
+    ];
     for (name, l, floor_young) in cases {
         let dt = 1e-4;
         let mut g = GrainSet::default();
@@ -76,7 +116,13 @@ fn grain_falls_through_a_zero_stiffness_floor() {
             material("grain", 1e7, 0.3, RHO, 1.0, 0.5, 0.5),
             material("floor", floor_young, 0.3, RHO, 1.0, 0.5, 0.5),
         ];
-        let md = model(mats, l, g, vec![plane(Vec3::ZERO, Vec3::Z, 1)], Vec3::new(0.0, 0.0, -g0));
+        let md = model(
+            mats,
+            l,
+            g,
+            vec![plane(Vec3::ZERO, Vec3::Z, 1)],
+            Vec3::new(0.0, 0.0, -g0),
+        );
         let mut sim = rapier_sim(&md, dt);
         let mut contact_steps = 0;
         // free fall to z0 − ½ g t² < −2R takes t = √(2 (z0 + 2R)/g) ≈ 0.060 s: run 0.08 s
@@ -86,12 +132,26 @@ fn grain_falls_through_a_zero_stiffness_floor() {
             contact_steps += sim.stats().wall_contacts;
             let vz_ref = -g0 * t;
             let v = sim.state.v[0];
-            assert!(((v.z - vz_ref) / vz_ref).abs() <= 1e-9, "{name}, t = {t}: v_z = {} vs {vz_ref}", v.z);
-            assert!(v.x == 0.0 && v.y == 0.0 && sim.state.w[0] == Vec3::ZERO, "{name}: v = {v}");
+            assert!(
+                ((v.z - vz_ref) / vz_ref).abs() <= 1e-9,
+                "{name}, t = {t}: v_z = {} vs {vz_ref}",
+                v.z
+            );
+            assert!(
+                v.x == 0.0 && v.y == 0.0 && sim.state.w[0] == Vec3::ZERO,
+                "{name}: v = {v}"
+            );
             let z_ref = z0 - 0.5 * g0 * t * t;
-            assert!((sim.state.x[0].z - z_ref).abs() <= 1e-9 * z_ref.abs().max(R), "{name}, t = {t}: z");
+            assert!(
+                (sim.state.x[0].z - z_ref).abs() <= 1e-9 * z_ref.abs().max(R),
+                "{name}, t = {t}: z"
+            );
         }
-        println!("{name}: z = {:.4} R after {} s, {contact_steps} steps in contact", sim.state.x[0].z / R, sim.state.time);
+        println!(
+            "{name}: z = {:.4} R after {} s, {contact_steps} steps in contact",
+            sim.state.x[0].z / R,
+            sim.state.time
+        );
         assert!(sim.state.x[0].z < -R, "{name}: z = {}", sim.state.x[0].z);
         // the plane is a half-space wall, so the grain counts as in (zero-force) contact from
         // z < R on: the law was evaluated, and gave nothing

@@ -28,7 +28,9 @@ pub enum ExternalError {
         source: std::io::Error,
     },
     /// No frames found.
-    #[error("no particle frames in {0}: expected mixdem particle CSVs (NNNNNN.csv, or particles/NNNNNN.csv) or LIGGGHTS dump files (dump*.txt)")]
+    #[error(
+        "no particle frames in {0}: expected mixdem particle CSVs (NNNNNN.csv, or particles/NNNNNN.csv) or LIGGGHTS dump files (dump*.txt)"
+    )]
     Empty(PathBuf),
     /// A malformed file.
     #[error("{path}:{line}: {problem}")]
@@ -46,7 +48,10 @@ pub enum ExternalError {
 pub fn frame_files(dir: &Path) -> Result<Vec<PathBuf>, ExternalError> {
     let sub = dir.join("particles");
     let dir = if sub.is_dir() { sub } else { dir.to_path_buf() };
-    let rd = std::fs::read_dir(&dir).map_err(|e| ExternalError::Io { path: dir.clone(), source: e })?;
+    let rd = std::fs::read_dir(&dir).map_err(|e| ExternalError::Io {
+        path: dir.clone(),
+        source: e,
+    })?;
     let mut files: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "csv" || x == "txt"))
@@ -60,17 +65,34 @@ pub fn frame_files(dir: &Path) -> Result<Vec<PathBuf>, ExternalError> {
 
 /// Read a particle CSV with at least the columns `id, r_m, x_m, y_m, z_m`.
 pub fn read_csv_frame(path: &Path) -> Result<Frame, ExternalError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ExternalError::Io { path: path.into(), source: e })?;
+    let text = std::fs::read_to_string(path).map_err(|e| ExternalError::Io {
+        path: path.into(),
+        source: e,
+    })?;
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').map(str::trim).collect();
+    let header: Vec<&str> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::trim)
+        .collect();
     let col = |name: &str| {
-        header.iter().position(|h| *h == name).ok_or_else(|| ExternalError::Format {
-            path: path.into(),
-            line: 1,
-            problem: format!("missing column {name} (need id, r_m, x_m, y_m, z_m)"),
-        })
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| ExternalError::Format {
+                path: path.into(),
+                line: 1,
+                problem: format!("missing column {name} (need id, r_m, x_m, y_m, z_m)"),
+            })
     };
-    let cols = [col("id")?, col("r_m")?, col("x_m")?, col("y_m")?, col("z_m")?];
+    let cols = [
+        col("id")?,
+        col("r_m")?,
+        col("x_m")?,
+        col("y_m")?,
+        col("z_m")?,
+    ];
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
         if line.trim().is_empty() {
@@ -78,11 +100,22 @@ pub fn read_csv_frame(path: &Path) -> Result<Frame, ExternalError> {
         }
         let f: Vec<&str> = line.split(',').collect();
         let num = |c: usize| -> Result<f64, ExternalError> {
-            f.get(c).and_then(|v| v.trim().parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(|| {
-                ExternalError::Format { path: path.into(), line: k + 2, problem: format!("column {} is not a finite number", header[c]) }
-            })
+            f.get(c)
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| ExternalError::Format {
+                    path: path.into(),
+                    line: k + 2,
+                    problem: format!("column {} is not a finite number", header[c]),
+                })
         };
-        let v = [num(cols[0])?, num(cols[1])?, num(cols[2])?, num(cols[3])?, num(cols[4])?];
+        let v = [
+            num(cols[0])?,
+            num(cols[1])?,
+            num(cols[2])?,
+            num(cols[3])?,
+            num(cols[4])?,
+        ];
         rows.push((v[0] as u64, v[1], Vec3::new(v[2], v[3], v[4])));
     }
     rows.sort_by_key(|r| r.0);

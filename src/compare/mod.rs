@@ -17,9 +17,9 @@ use std::path::Path;
 
 use crate::measure::{coordination, packing_fraction};
 use crate::model::Model;
-use crate::output::{write_atomic, OutputError};
+use crate::output::{OutputError, write_atomic};
 use crate::run::driver::make_backend;
-use crate::run::{timestep, BackendKind, Simulation};
+use crate::run::{BackendKind, Simulation, timestep};
 
 /// Tolerances of the verdict.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -39,7 +39,12 @@ impl Default for Tolerances {
     /// (the statistical spread between two chaotic realisations of a settled bed of a few
     /// thousand grains is of that order).
     fn default() -> Self {
-        Tolerances { horizon_steps: 100, rms_over_d: 1e-6, packing_rel: 0.02, coordination_rel: 0.02 }
+        Tolerances {
+            horizon_steps: 100,
+            rms_over_d: 1e-6,
+            packing_rel: 0.02,
+            coordination_rel: 0.02,
+        }
     }
 }
 
@@ -114,28 +119,54 @@ impl CompareReport {
             s,
             "  note: granular flow is chaotic — beyond the short horizon the trajectories diverge by design; compare statistics there"
         );
-        let _ = write!(s, "  verdict: {}", if self.pass { "AGREE" } else { "DISAGREE" });
+        let _ = write!(
+            s,
+            "  verdict: {}",
+            if self.pass { "AGREE" } else { "DISAGREE" }
+        );
         s
     }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
-    if a == b { 0.0 } else { (a - b).abs() / a.abs().max(b.abs()) }
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
 }
 
 /// Finish a report from its rows.
-pub fn finish(names: [String; 2], tolerances: Tolerances, horizon_rms: f64, rows: Vec<CompareRow>) -> CompareReport {
+pub fn finish(
+    names: [String; 2],
+    tolerances: Tolerances,
+    horizon_rms: f64,
+    rows: Vec<CompareRow>,
+) -> CompareReport {
     let last = rows.last().copied().unwrap_or_default();
     let packing_rel = rel(last.packing[0], last.packing[1]);
     let coordination_rel = rel(last.coordination[0], last.coordination[1]);
     let pass = horizon_rms <= tolerances.rms_over_d
         && packing_rel <= tolerances.packing_rel
         && coordination_rel <= tolerances.coordination_rel;
-    CompareReport { names, tolerances, horizon_rms_over_d: horizon_rms, packing_rel, coordination_rel, pass, rows }
+    CompareReport {
+        names,
+        tolerances,
+        horizon_rms_over_d: horizon_rms,
+        packing_rel,
+        coordination_rel,
+        pass,
+        rows,
+    }
 }
 
 /// Run the Rapier backend and the kernel in lockstep on `model` for `duration_s`.
-pub fn compare_backends(model: &Model, duration_s: Option<f64>, tol: Tolerances, threads: Option<usize>) -> Result<CompareReport, timestep::UnstableTimeStep> {
+pub fn compare_backends(
+    model: &Model,
+    duration_s: Option<f64>,
+    tol: Tolerances,
+    threads: Option<usize>,
+) -> Result<CompareReport, timestep::UnstableTimeStep> {
     let laws = crate::contact::PairTable::new(model);
     let dt = timestep::choose(model, &laws, false)?.dt_s;
     let kinds = [BackendKind::Rapier, BackendKind::Kernel];
@@ -163,7 +194,12 @@ pub fn compare_backends(model: &Model, duration_s: Option<f64>, tol: Tolerances,
 
 fn rms_over_d(sims: &[Simulation; 2], d: f64) -> f64 {
     let (a, b) = (&sims[0].state, &sims[1].state);
-    let ms = a.x.iter().zip(&b.x).map(|(p, q)| (*p - *q).length_squared()).sum::<f64>() / a.len().max(1) as f64;
+    let ms =
+        a.x.iter()
+            .zip(&b.x)
+            .map(|(p, q)| (*p - *q).length_squared())
+            .sum::<f64>()
+            / a.len().max(1) as f64;
     ms.sqrt() / d
 }
 
@@ -192,8 +228,17 @@ pub fn write_report(report: &CompareReport, dir: &Path) -> Result<(), OutputErro
         let _ = writeln!(
             csv,
             "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e}",
-            r.t_s, r.step, r.rms_dev_over_d, r.ke_j[0], r.ke_j[1], r.contacts[0], r.contacts[1],
-            r.coordination[0], r.coordination[1], r.packing[0], r.packing[1]
+            r.t_s,
+            r.step,
+            r.rms_dev_over_d,
+            r.ke_j[0],
+            r.ke_j[1],
+            r.contacts[0],
+            r.contacts[1],
+            r.coordination[0],
+            r.coordination[1],
+            r.packing[0],
+            r.packing[1]
         );
     }
     write_atomic(&dir.join("compare.csv"), csv.as_bytes())?;
@@ -206,7 +251,12 @@ pub fn write_report(report: &CompareReport, dir: &Path) -> Result<(), OutputErro
         "coordination_rel": report.coordination_rel,
         "note": "trajectories of a granular flow are chaotic: beyond the short horizon they diverge by design and only the statistics are compared",
     });
-    write_atomic(&dir.join("compare.json"), serde_json::to_string_pretty(&json).unwrap_or_default().as_bytes())
+    write_atomic(
+        &dir.join("compare.json"),
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
+    )
 }
 
 /// Run one backend on `model` and compare it with another kernel's frames: the first
@@ -228,11 +278,24 @@ pub fn compare_external(
         if f.x.len() != x.len() {
             return f64::INFINITY;
         }
-        (x.iter().zip(&f.x).map(|(p, q)| (*p - *q).length_squared()).sum::<f64>() / x.len().max(1) as f64).sqrt() / d_mean
+        (x.iter()
+            .zip(&f.x)
+            .map(|(p, q)| (*p - *q).length_squared())
+            .sum::<f64>()
+            / x.len().max(1) as f64)
+            .sqrt()
+            / d_mean
     };
     let (first, last) = match (frames.first(), frames.last()) {
         (Some(a), Some(b)) => (a, b),
-        _ => return Ok(finish([backend_name(backend), "external".into()], tol, f64::INFINITY, Vec::new())),
+        _ => {
+            return Ok(finish(
+                [backend_name(backend), "external".into()],
+                tol,
+                f64::INFINITY,
+                Vec::new(),
+            ));
+        }
     };
     let row_of = |sim: &Simulation, f: &external::Frame| CompareRow {
         t_s: sim.state.time,
@@ -240,7 +303,10 @@ pub fn compare_external(
         rms_dev_over_d: rms(&sim.state.x, f),
         ke_j: [sim.state.ke_trans() + sim.state.ke_rot(), f64::NAN],
         contacts: [sim.stats().grain_contacts, 0],
-        coordination: [coordination(&sim.state.x, &sim.state.radius), coordination(&f.x, &f.radius)],
+        coordination: [
+            coordination(&sim.state.x, &sim.state.radius),
+            coordination(&f.x, &f.radius),
+        ],
         packing: [
             packing_fraction(&sim.state.x, &sim.state.radius).unwrap_or(f64::NAN),
             packing_fraction(&f.x, &f.radius).unwrap_or(f64::NAN),
@@ -252,7 +318,12 @@ pub fn compare_external(
         sim.step();
     }
     let r1 = row_of(&sim, last);
-    Ok(finish([backend_name(backend), "external".into()], tol, r0.rms_dev_over_d, vec![r0, r1]))
+    Ok(finish(
+        [backend_name(backend), "external".into()],
+        tol,
+        r0.rms_dev_over_d,
+        vec![r0, r1],
+    ))
 }
 
 fn backend_name(k: BackendKind) -> String {
@@ -262,9 +333,15 @@ fn backend_name(k: BackendKind) -> String {
 /// Write compare.png into `dir`: the RMS deviation (log) and each statistic against time,
 /// both runs overlaid.
 pub fn write_png(report: &CompareReport, dir: &Path) -> Result<(), crate::output::plot::PlotError> {
-    use crate::output::plot::{write_png, Figure, Panel, Series};
+    use crate::output::plot::{Figure, Panel, Series, write_png};
     let [a, b] = &report.names;
-    let pts = |f: &dyn Fn(&CompareRow) -> f64| report.rows.iter().map(|r| (r.t_s, f(r))).collect::<Vec<_>>();
+    let pts = |f: &dyn Fn(&CompareRow) -> f64| {
+        report
+            .rows
+            .iter()
+            .map(|r| (r.t_s, f(r)))
+            .collect::<Vec<_>>()
+    };
     let pair = |title: &str, y: &str, f: &dyn Fn(&CompareRow, usize) -> f64, log_y: bool| Panel {
         title: title.into(),
         x_label: "t (s)".into(),
@@ -272,25 +349,47 @@ pub fn write_png(report: &CompareReport, dir: &Path) -> Result<(), crate::output
         log_x: false,
         log_y,
         series: vec![
-            Series { label: a.clone(), points: pts(&|r| f(r, 0)) },
-            Series { label: b.clone(), points: pts(&|r| f(r, 1)) },
+            Series {
+                label: a.clone(),
+                points: pts(&|r| f(r, 0)),
+            },
+            Series {
+                label: b.clone(),
+                points: pts(&|r| f(r, 1)),
+            },
         ],
         markers: Vec::new(),
     };
-    let horizon_t = report.rows.iter().find(|r| r.step == report.tolerances.horizon_steps).map(|r| r.t_s);
+    let horizon_t = report
+        .rows
+        .iter()
+        .find(|r| r.step == report.tolerances.horizon_steps)
+        .map(|r| r.t_s);
     let dev = Panel {
         title: "RMS position difference (chaotic: diverges later)".into(),
         x_label: "t (s)".into(),
         y_label: "RMS / d".into(),
         log_x: false,
         log_y: true,
-        series: vec![Series { label: format!("{a} − {b}"), points: pts(&|r| r.rms_dev_over_d) }],
+        series: vec![Series {
+            label: format!("{a} − {b}"),
+            points: pts(&|r| r.rms_dev_over_d),
+        }],
         markers: horizon_t
-            .map(|t| vec![(t, report.horizon_rms_over_d.max(1e-16), format!("{} steps", report.tolerances.horizon_steps))])
+            .map(|t| {
+                vec![(
+                    t,
+                    report.horizon_rms_over_d.max(1e-16),
+                    format!("{} steps", report.tolerances.horizon_steps),
+                )]
+            })
             .unwrap_or_default(),
     };
     let fig = Figure {
-        title: format!("compare {a} vs {b}: {}", if report.pass { "agree" } else { "disagree" }),
+        title: format!(
+            "compare {a} vs {b}: {}",
+            if report.pass { "agree" } else { "disagree" }
+        ),
         panels: vec![
             dev,
             pair("kinetic energy", "KE (J)", &|r, k| r.ke_j[k], true),

@@ -150,10 +150,16 @@ mod tests {
         ];
         for (e, z_free, e_clamped, z_clamp) in table {
             let got = restitution(Shape::Linear, z_free, true);
-            assert!((got - e_clamped).abs() < 1e-4, "e={e}: {got} vs {e_clamped}");
+            assert!(
+                (got - e_clamped).abs() < 1e-4,
+                "e={e}: {got} vs {e_clamped}"
+            );
             let z = zeta_for(Shape::Linear, e, true);
             // table values are given to 4–5 significant digits
-            assert!((z - z_clamp).abs() < 1e-3 * z_clamp.max(0.1), "e={e}: {z} vs {z_clamp}");
+            assert!(
+                (z - z_clamp).abs() < 1e-3 * z_clamp.max(0.1),
+                "e={e}: {z} vs {z_clamp}"
+            );
         }
     }
 }

@@ -12,7 +12,9 @@ use crate::math::Vec3;
 ///
 /// `kind` separates grain–grain (0) from grain–wall (1 + wall index) contacts; `sub`
 /// tells which sphere of a clump or which triangle of a mesh.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct ContactKey {
     /// Grain index (the smaller one for grain–grain contacts).
     pub i: u32,
@@ -28,13 +30,23 @@ impl ContactKey {
     /// Key of a grain–grain contact.
     #[inline]
     pub fn grains(i: u32, j: u32) -> Self {
-        ContactKey { i: i.min(j), j: i.max(j), sub: 0, kind: 0 }
+        ContactKey {
+            i: i.min(j),
+            j: i.max(j),
+            sub: 0,
+            kind: 0,
+        }
     }
 
     /// Key of a grain–wall contact on wall `wall`, feature `sub`.
     #[inline]
     pub fn wall(grain: u32, wall: u32, sub: u32) -> Self {
-        ContactKey { i: grain, j: wall, sub, kind: 1 }
+        ContactKey {
+            i: grain,
+            j: wall,
+            sub,
+            kind: 1,
+        }
     }
 }
 
@@ -81,9 +93,15 @@ impl ContactTable {
                 e.step = step;
                 (&mut e.state, false)
             }
-            std::collections::hash_map::Entry::Vacant(v) => {
-                (&mut v.insert(Entry { state: ContactState::default(), step }).state, true)
-            }
+            std::collections::hash_map::Entry::Vacant(v) => (
+                &mut v
+                    .insert(Entry {
+                        state: ContactState::default(),
+                        step,
+                    })
+                    .state,
+                true,
+            ),
         }
     }
 

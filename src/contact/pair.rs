@@ -3,8 +3,10 @@
 //! The pair-derived constants (E*, G*, ζ from e) are computed once here at setup; the hot
 //! loop only calls [`PairLaw::evaluate`], which dispatches statically on small enums.
 
-use super::damping::{zeta_for, Shape};
-use super::normal::{Generalized, Hertz, HertzMindlin, LinearSpringDashpot, NormalLaw, WaltonBraun};
+use super::damping::{Shape, zeta_for};
+use super::normal::{
+    Generalized, Hertz, HertzMindlin, LinearSpringDashpot, NormalLaw, WaltonBraun,
+};
 use super::rolling::{ConstantTorque, RollingLaw, SpringDashpot};
 use super::tangential::{Coulomb, GeneralizedTangential, LinearSpring, Mindlin, TangentialLaw};
 use super::{ContactOutput, ContactState, Kinematics, PairGeometry};
@@ -28,15 +30,30 @@ pub struct PairLaw {
 impl PairLaw {
     /// Forces and torques on grain i for this contact; updates its state.
     #[inline]
-    pub fn evaluate(&self, g: &PairGeometry, k: &Kinematics, s: &mut ContactState) -> ContactOutput {
+    pub fn evaluate(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        s: &mut ContactState,
+    ) -> ContactOutput {
         let nf = self.normal.force(g, k, s);
         let total = nf.total();
         let clamped = self.clamp && total < 0.0;
         let fn_n = if clamped { 0.0 } else { total };
         let ft = self.tangential.force(g, k, fn_n, &self.friction, s);
         let m_roll = self.rolling.torque(g, k, fn_n, nf.stiffness, s);
-        let (elastic, viscous) = if clamped { (0.0, 0.0) } else { (nf.elastic, nf.viscous) };
-        ContactOutput { fn_n, fn_elastic: elastic, fn_viscous: viscous, ft, m_roll }
+        let (elastic, viscous) = if clamped {
+            (0.0, 0.0)
+        } else {
+            (nf.elastic, nf.viscous)
+        };
+        ContactOutput {
+            fn_n,
+            fn_elastic: elastic,
+            fn_viscous: viscous,
+            ft,
+            m_roll,
+        }
     }
 }
 
@@ -80,7 +97,10 @@ impl PairTable {
     /// All pair laws (for the time-step limits).
     pub fn iter(&self) -> impl Iterator<Item = (u16, u16, &PairLaw)> {
         let n = self.n;
-        self.laws.iter().enumerate().map(move |(i, l)| ((i / n) as u16, (i % n) as u16, l))
+        self.laws
+            .iter()
+            .enumerate()
+            .map(move |(i, l)| ((i / n) as u16, (i % n) as u16, l))
     }
 
     fn pair_law(model: &Model, a: u16, b: u16) -> PairLaw {
@@ -93,7 +113,13 @@ impl PairTable {
         let (normal, zeta) = match laws.normal {
             NormalLawKind::Linear { stiffness_n_m } => {
                 let zeta = zeta_for(Shape::Linear, c.restitution, clamp);
-                (NormalLaw::Linear(LinearSpringDashpot { k: stiffness_n_m, zeta }), zeta)
+                (
+                    NormalLaw::Linear(LinearSpringDashpot {
+                        k: stiffness_n_m,
+                        zeta,
+                    }),
+                    zeta,
+                )
             }
             NormalLawKind::Hertz => (NormalLaw::Hertz(Hertz { e_star }), 0.0),
             NormalLawKind::HertzMindlin => {
@@ -102,17 +128,25 @@ impl PairTable {
             }
             NormalLawKind::WaltonBraun { k_load_n_m } => {
                 let k_unload = k_load_n_m / (c.restitution * c.restitution);
-                (NormalLaw::WaltonBraun(WaltonBraun { k_load: k_load_n_m, k_unload }), 0.0)
+                (
+                    NormalLaw::WaltonBraun(WaltonBraun {
+                        k_load: k_load_n_m,
+                        k_unload,
+                    }),
+                    0.0,
+                )
             }
-            NormalLawKind::Generalized { k, alpha, c: damp } => {
-                (NormalLaw::Generalized(Generalized { k, alpha, c: damp }), 0.0)
-            }
+            NormalLawKind::Generalized { k, alpha, c: damp } => (
+                NormalLaw::Generalized(Generalized { k, alpha, c: damp }),
+                0.0,
+            ),
         };
         let tangential = match laws.tangential {
             TangentialLawKind::None => TangentialLaw::None,
-            TangentialLawKind::Spring { stiffness_n_m } => {
-                TangentialLaw::Spring(LinearSpring { k: stiffness_n_m, zeta })
-            }
+            TangentialLawKind::Spring { stiffness_n_m } => TangentialLaw::Spring(LinearSpring {
+                k: stiffness_n_m,
+                zeta,
+            }),
             TangentialLawKind::Mindlin => TangentialLaw::Mindlin(Mindlin { g_star, zeta }),
             TangentialLawKind::Generalized { k, beta, c: damp } => {
                 TangentialLaw::Generalized(GeneralizedTangential { k, beta, c: damp })
@@ -121,10 +155,13 @@ impl PairTable {
         let rolling = match laws.rolling {
             _ if c.mu_rolling == 0.0 => RollingLaw::None,
             RollingLawKind::None => RollingLaw::None,
-            RollingLawKind::ConstantTorque => RollingLaw::ConstantTorque(ConstantTorque { mu_r: c.mu_rolling }),
-            RollingLawKind::SpringDashpot { damping } => {
-                RollingLaw::SpringDashpot(SpringDashpot { mu_r: c.mu_rolling, damping })
+            RollingLawKind::ConstantTorque => {
+                RollingLaw::ConstantTorque(ConstantTorque { mu_r: c.mu_rolling })
             }
+            RollingLawKind::SpringDashpot { damping } => RollingLaw::SpringDashpot(SpringDashpot {
+                mu_r: c.mu_rolling,
+                damping,
+            }),
         };
         PairLaw {
             normal,

@@ -7,7 +7,10 @@
 //! in a [`ContactTable`] (the Rapier backend).
 
 use super::GrainState;
-use crate::contact::{ContactKey, ContactOutput, ContactState, ContactTable, Kinematics, PairGeometry, PairLaw, PairTable};
+use crate::contact::{
+    ContactKey, ContactOutput, ContactState, ContactTable, Kinematics, PairGeometry, PairLaw,
+    PairTable,
+};
 use crate::math::Vec3;
 
 /// Counters of one force evaluation.
@@ -98,7 +101,8 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
     let n = d / dist;
     let overlap = rsum - dist;
     let (ai, aj) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
-    let rel = |vi: Vec3, wi: Vec3, vj: Vec3, wj: Vec3| (vi + wi.cross(ai * n)) - (vj + wj.cross(-aj * n));
+    let rel =
+        |vi: Vec3, wi: Vec3, vj: Vec3, wj: Vec3| (vi + wi.cross(ai * n)) - (vj + wj.cross(-aj * n));
     let v_rel = rel(s.v_pred[i], s.w_pred[i], s.v_pred[j], s.w_pred[j]);
     let v_half = rel(s.v[i], s.w[i], s.v[j], s.w[j]);
     let vn = v_rel.dot(n);
@@ -118,16 +122,32 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
         m_eff: mi * mj / (mi + mj),
         i_roll: 1.0 / (1.0 / (s.inertia[i] + mi * ri * ri) + 1.0 / (s.inertia[j] + mj * rj * rj)),
     };
-    Some(GrainPair { kin, geo, arms: (ai, aj), overlap_over_d: overlap / (2.0 * ri.min(rj)) })
+    Some(GrainPair {
+        kin,
+        geo,
+        arms: (ai, aj),
+        overlap_over_d: overlap / (2.0 * ri.min(rj)),
+    })
 }
 
 /// Evaluate a touching grain pair with its law and history (`new`: the contact started in
 /// this step); `correct`: apply the edge-impulse correction.
 #[inline]
-pub fn evaluate_pair(c: &GrainPair, law: &PairLaw, state: &mut ContactState, new: bool, dt: f64, correct: bool) -> PairForces {
+pub fn evaluate_pair(
+    c: &GrainPair,
+    law: &PairLaw,
+    state: &mut ContactState,
+    new: bool,
+    dt: f64,
+    correct: bool,
+) -> PairForces {
     let out = law.evaluate(&c.geo, &c.kin, state);
     let n = c.kin.normal;
-    let dj = if correct { edge_impulse(law, &out, &c.kin, new, dt) } else { 0.0 };
+    let dj = if correct {
+        edge_impulse(law, &out, &c.kin, new, dt)
+    } else {
+        0.0
+    };
     PairForces {
         force_i: out.force_on_i(n),
         torque_i: (c.arms.0 * n).cross(out.ft) + out.m_roll,
@@ -167,16 +187,39 @@ pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallP
         grain_speed: s.v_pred[i].length(),
     };
     let m = s.mass[i];
-    WallPair { kin, geo: PairGeometry { r_eff: r, m_eff: m, i_roll: s.inertia[i] + m * r * r }, arm: a }
+    WallPair {
+        kin,
+        geo: PairGeometry {
+            r_eff: r,
+            m_eff: m,
+            i_roll: s.inertia[i] + m * r * r,
+        },
+        arm: a,
+    }
 }
 
 /// Evaluate a wall contact of grain i with its law and history.
 #[inline]
-pub fn evaluate_wall(c: &WallPair, law: &PairLaw, state: &mut ContactState, new: bool, dt: f64, correct: bool) -> GrainForces {
+pub fn evaluate_wall(
+    c: &WallPair,
+    law: &PairLaw,
+    state: &mut ContactState,
+    new: bool,
+    dt: f64,
+    correct: bool,
+) -> GrainForces {
     let out = law.evaluate(&c.geo, &c.kin, state);
     let n = c.kin.normal;
-    let dj = if correct { edge_impulse(law, &out, &c.kin, new, dt) } else { 0.0 };
-    GrainForces { force: out.force_on_i(n), torque: (c.arm * n).cross(out.ft) + out.m_roll, impulse: -dj * n }
+    let dj = if correct {
+        edge_impulse(law, &out, &c.kin, new, dt)
+    } else {
+        0.0
+    };
+    GrainForces {
+        force: out.force_on_i(n),
+        torque: (c.arm * n).cross(out.ft) + out.m_roll,
+        impulse: -dj * n,
+    }
 }
 
 /// Impulse correction (N s, along the normal, > 0 repulsive) for a contact that starts
@@ -246,7 +289,9 @@ impl Interactions {
     /// Contact between grains `i` and `j` if they overlap.
     #[inline]
     pub fn grain_grain(&mut self, s: &mut GrainState, i: usize, j: usize) {
-        let Some(c) = grain_pair(s, i, j, self.dt) else { return };
+        let Some(c) = grain_pair(s, i, j, self.dt) else {
+            return;
+        };
         let law = self.laws.get(s.material[i], s.material[j]);
         let (state, new) = self.history.touch(ContactKey::grains(i as u32, j as u32));
         let p = evaluate_pair(&c, law, state, new, self.dt, self.correct_edges);
@@ -270,17 +315,28 @@ impl Interactions {
     /// grain's contact with one of the features `neighbours` of the same wall (adjacent
     /// triangles of a mesh).
     #[inline]
-    pub fn grain_wall_inherit(&mut self, s: &mut GrainState, i: usize, c: &WallContact, neighbours: &[u32]) {
+    pub fn grain_wall_inherit(
+        &mut self,
+        s: &mut GrainState,
+        i: usize,
+        c: &WallContact,
+        neighbours: &[u32],
+    ) {
         let w = wall_contact(s, i, c, self.dt);
         let law = self.laws.get(s.material[i], self.wall_material[c.wall]);
         let key = ContactKey::wall(i as u32, c.wall as u32, c.sub);
-        let preds = neighbours.iter().map(|&t| ContactKey::wall(i as u32, c.wall as u32, t));
+        let preds = neighbours
+            .iter()
+            .map(|&t| ContactKey::wall(i as u32, c.wall as u32, t));
         let (state, new) = self.history.touch_or_inherit(key, preds);
         let g = evaluate_wall(&w, law, state, new, self.dt, self.correct_edges);
         s.f[i] += g.force;
         s.t[i] += g.torque;
         s.impulse[i] += g.impulse;
         self.stats.wall_contacts += 1;
-        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(c.overlap / (2.0 * s.radius[i]));
+        self.stats.max_overlap_over_d = self
+            .stats
+            .max_overlap_over_d
+            .max(c.overlap / (2.0 * s.radius[i]));
     }
 }

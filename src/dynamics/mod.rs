@@ -7,5 +7,8 @@ pub mod state;
 pub mod timestep;
 
 pub use integrator::VelocityVerlet;
-pub use interact::{evaluate_pair, evaluate_wall, grain_pair, wall_contact, GrainForces, GrainPair, Interactions, PairForces, StepStats, WallContact, WallPair};
+pub use interact::{
+    GrainForces, GrainPair, Interactions, PairForces, StepStats, WallContact, WallPair,
+    evaluate_pair, evaluate_wall, grain_pair, wall_contact,
+};
 pub use state::GrainState;

@@ -1,7 +1,7 @@
 //! The dynamic state of all grains, struct-of-arrays, indexed by grain id.
 
 use crate::math::{Quat, Vec3};
-use crate::model::{Model};
+use crate::model::Model;
 
 /// Dynamic state of every grain.
 ///
@@ -58,7 +58,9 @@ impl GrainState {
                 rho * 4.0 / 3.0 * std::f64::consts::PI * g.radius[i].powi(3)
             })
             .collect();
-        let inertia = (0..n).map(|i| 0.4 * mass[i] * g.radius[i] * g.radius[i]).collect();
+        let inertia = (0..n)
+            .map(|i| 0.4 * mass[i] * g.radius[i] * g.radius[i])
+            .collect();
         GrainState {
             time: 0.0,
             step: 0,
@@ -92,16 +94,28 @@ impl GrainState {
 
     /// Translational kinetic energy Σ ½ m v² (J).
     pub fn ke_trans(&self) -> f64 {
-        self.mass.iter().zip(&self.v).map(|(m, v)| 0.5 * m * v.length_squared()).sum()
+        self.mass
+            .iter()
+            .zip(&self.v)
+            .map(|(m, v)| 0.5 * m * v.length_squared())
+            .sum()
     }
 
     /// Rotational kinetic energy Σ ½ I ω² (J).
     pub fn ke_rot(&self) -> f64 {
-        self.inertia.iter().zip(&self.w).map(|(i, w)| 0.5 * i * w.length_squared()).sum()
+        self.inertia
+            .iter()
+            .zip(&self.w)
+            .map(|(i, w)| 0.5 * i * w.length_squared())
+            .sum()
     }
 
     /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
     pub fn pe_grav(&self, gravity: Vec3) -> f64 {
-        self.mass.iter().zip(&self.x).map(|(m, x)| -m * gravity.dot(*x)).sum()
+        self.mass
+            .iter()
+            .zip(&self.x)
+            .map(|(m, x)| -m * gravity.dot(*x))
+            .sum()
     }
 }

@@ -19,7 +19,7 @@
 //! contacts (most contacts in a bed) last longer and are resolved better. Set
 //! `run.dt_safety` to 0.1 to divide those errors by about four (second order).
 
-use crate::contact::normal::{hertz, NormalLaw};
+use crate::contact::normal::{NormalLaw, hertz};
 use crate::contact::tangential::TangentialLaw;
 use crate::contact::{PairGeometry, PairTable};
 use crate::model::Model;
@@ -41,7 +41,9 @@ pub struct Limits {
 impl Limits {
     /// The smallest of the three.
     pub fn min(&self) -> f64 {
-        self.rayleigh_s.min(self.contact_time_s).min(self.stability_s)
+        self.rayleigh_s
+            .min(self.contact_time_s)
+            .min(self.stability_s)
     }
 }
 
@@ -49,7 +51,11 @@ impl Limits {
 pub fn limits(model: &Model, laws: &PairTable) -> Limits {
     let g = &model.grains;
     let v = model.control.expected_speed_m_s.max(1e-3);
-    let mut lim = Limits { rayleigh_s: f64::INFINITY, contact_time_s: f64::INFINITY, stability_s: f64::INFINITY };
+    let mut lim = Limits {
+        rayleigh_s: f64::INFINITY,
+        contact_time_s: f64::INFINITY,
+        stability_s: f64::INFINITY,
+    };
     // smallest grain (and its mass) per material
     let nmat = model.materials.len();
     let mut smallest: Vec<Option<(f64, f64)>> = vec![None; nmat];
@@ -62,7 +68,8 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
             *s = Some((r, m));
         }
         let shear = mat.young_pa / (2.0 * (1.0 + mat.poisson));
-        let dt_r = std::f64::consts::PI * r * (mat.density_kg_m3 / shear).sqrt() / (0.1631 * mat.poisson + 0.8766);
+        let dt_r = std::f64::consts::PI * r * (mat.density_kg_m3 / shear).sqrt()
+            / (0.1631 * mat.poisson + 0.8766);
         lim.rayleigh_s = lim.rayleigh_s.min(dt_r);
     }
     let wall_mats: Vec<u16> = model.walls.iter().map(|w| w.material).collect();
@@ -72,11 +79,25 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
         let mut partners: Vec<(u16, PairGeometry)> = Vec::new();
         for (b, sb) in smallest.iter().enumerate() {
             if let Some((rb, mb)) = *sb {
-                partners.push((b as u16, PairGeometry { r_eff: r * rb / (r + rb), m_eff: m * mb / (m + mb), i_roll: 0.0 }));
+                partners.push((
+                    b as u16,
+                    PairGeometry {
+                        r_eff: r * rb / (r + rb),
+                        m_eff: m * mb / (m + mb),
+                        i_roll: 0.0,
+                    },
+                ));
             }
         }
         for &w in &wall_mats {
-            partners.push((w, PairGeometry { r_eff: r, m_eff: m, i_roll: 0.0 }));
+            partners.push((
+                w,
+                PairGeometry {
+                    r_eff: r,
+                    m_eff: m,
+                    i_roll: 0.0,
+                },
+            ));
         }
         for (b, geo) in partners {
             let law = laws.get(a as u16, b);
@@ -86,7 +107,8 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
                 NormalLaw::Hertz(h) => hertz::contact_time(h.e_star, &geo, v),
                 NormalLaw::HertzMindlin(h) => hertz::contact_time(h.e_star, &geo, v),
                 NormalLaw::WaltonBraun(wb) => {
-                    0.5 * std::f64::consts::PI * ((geo.m_eff / wb.k_load).sqrt() + (geo.m_eff / wb.k_unload).sqrt())
+                    0.5 * std::f64::consts::PI
+                        * ((geo.m_eff / wb.k_load).sqrt() + (geo.m_eff / wb.k_unload).sqrt())
                 }
                 _ => std::f64::consts::PI * (geo.m_eff / k_n).sqrt(),
             };

@@ -14,7 +14,7 @@ use super::build::*;
 use super::cases::*;
 use crate::dynamics::timestep::DEFAULT_SAFETY;
 use crate::model::{NormalLawKind, TangentialLawKind};
-use crate::output::{write_atomic, OutputError};
+use crate::output::{OutputError, write_atomic};
 use crate::run::BackendKind;
 
 /// One measured point.
@@ -50,12 +50,20 @@ pub struct Sweep {
 impl Sweep {
     /// The full sweep.
     pub fn full() -> Self {
-        Sweep { safeties: vec![0.05, 0.1, 0.2, 0.4], skins: vec![0.1, 0.2, 0.4], bulk_cases: true }
+        Sweep {
+            safeties: vec![0.05, 0.1, 0.2, 0.4],
+            skins: vec![0.1, 0.2, 0.4],
+            bulk_cases: true,
+        }
     }
 
     /// A quick subset (about a minute here).
     pub fn quick() -> Self {
-        Sweep { safeties: vec![0.1, 0.2, 0.4], skins: vec![0.2], bulk_cases: false }
+        Sweep {
+            safeties: vec![0.1, 0.2, 0.4],
+            skins: vec![0.2],
+            bulk_cases: false,
+        }
     }
 }
 
@@ -80,7 +88,13 @@ fn rel(a: f64, b: f64) -> f64 {
 pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<AccuracyRow> {
     let backends = [BackendKind::Rapier, BackendKind::Kernel];
     let mut rows = Vec::new();
-    let mut push = |rows: &mut Vec<AccuracyRow>, case: &str, b: BackendKind, safety: f64, skin: f64, error: f64, wall_s: f64| {
+    let mut push = |rows: &mut Vec<AccuracyRow>,
+                    case: &str,
+                    b: BackendKind,
+                    safety: f64,
+                    skin: f64,
+                    error: f64,
+                    wall_s: f64| {
         let row = AccuracyRow {
             case: case.into(),
             backend: format!("{b:?}").to_lowercase(),
@@ -93,19 +107,75 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
         progress(&row);
         rows.push(row);
     };
-    let skin_of = |b: BackendKind| if b == BackendKind::Kernel { 0.2 } else { f64::NAN };
+    let skin_of = |b: BackendKind| {
+        if b == BackendKind::Kernel {
+            0.2
+        } else {
+            f64::NAN
+        }
+    };
     // normal impacts, one per law, against the requested e or the Hertz closed form
-    type ImpactCase = (&'static str, f64, Box<dyn Fn() -> (Vec<crate::model::Material>, crate::model::ContactLaws, f64, f64, bool)>);
+    type ImpactCase = (
+        &'static str,
+        f64,
+        Box<
+            dyn Fn() -> (
+                Vec<crate::model::Material>,
+                crate::model::ContactLaws,
+                f64,
+                f64,
+                bool,
+            ),
+        >,
+    );
     let impacts: Vec<ImpactCase> = vec![
-        ("impact_linear_e0.5", 0.5, Box::new(|| {
-            (vec![material("m", 1e7, 0.3, 2500.0, 0.5, 0.0, 0.0)], laws(NormalLawKind::Linear { stiffness_n_m: 1e4 }, TangentialLawKind::None, true), 0.005, 0.5, false)
-        })),
-        ("impact_hertz_mindlin_e0.5", 0.5, Box::new(|| {
-            (vec![material("m", 380e9, 0.23, 4000.0, 0.5, 0.0, 0.0), rigid()], laws(NormalLawKind::HertzMindlin, TangentialLawKind::None, true), 0.0025, 3.9, true)
-        })),
-        ("impact_walton_braun_e0.5", 0.5, Box::new(|| {
-            (vec![material("m", 1e7, 0.3, 2500.0, 0.5, 0.0, 0.0)], laws(NormalLawKind::WaltonBraun { k_load_n_m: 1e4 }, TangentialLawKind::None, true), 0.005, 0.5, false)
-        })),
+        (
+            "impact_linear_e0.5",
+            0.5,
+            Box::new(|| {
+                (
+                    vec![material("m", 1e7, 0.3, 2500.0, 0.5, 0.0, 0.0)],
+                    laws(
+                        NormalLawKind::Linear { stiffness_n_m: 1e4 },
+                        TangentialLawKind::None,
+                        true,
+                    ),
+                    0.005,
+                    0.5,
+                    false,
+                )
+            }),
+        ),
+        (
+            "impact_hertz_mindlin_e0.5",
+            0.5,
+            Box::new(|| {
+                (
+                    vec![material("m", 380e9, 0.23, 4000.0, 0.5, 0.0, 0.0), rigid()],
+                    laws(NormalLawKind::HertzMindlin, TangentialLawKind::None, true),
+                    0.0025,
+                    3.9,
+                    true,
+                )
+            }),
+        ),
+        (
+            "impact_walton_braun_e0.5",
+            0.5,
+            Box::new(|| {
+                (
+                    vec![material("m", 1e7, 0.3, 2500.0, 0.5, 0.0, 0.0)],
+                    laws(
+                        NormalLawKind::WaltonBraun { k_load_n_m: 1e4 },
+                        TangentialLawKind::None,
+                        true,
+                    ),
+                    0.005,
+                    0.5,
+                    false,
+                )
+            }),
+        ),
     ];
     for (name, e, setup) in &impacts {
         for &b in &backends {
@@ -126,17 +196,37 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
             let dt = auto_dt(&impact_model(mats.clone(), l.clone(), r, v, false), s);
             let (got, w) = timed(|| impact(mats.clone(), l.clone(), r, v, false, dt, b));
             let e_star = crate::contact::pair::effective_young(&mats[0], &mats[0]);
-            let g = crate::contact::PairGeometry { r_eff: 0.5 * r, m_eff: 0.5 * sphere_mass(r, 2800.0), i_roll: 0.0 };
+            let g = crate::contact::PairGeometry {
+                r_eff: 0.5 * r,
+                m_eff: 0.5 * sphere_mass(r, 2800.0),
+                i_roll: 0.0,
+            };
             let d = crate::contact::normal::hertz::max_overlap(e_star, &g, 2.0 * v);
             let f_ref = 4.0 / 3.0 * e_star * g.r_eff.sqrt() * d.powf(1.5);
-            push(&mut rows, "impact_hertz_fmax", b, s, skin_of(b), rel(got.f_max, f_ref), w);
+            push(
+                &mut rows,
+                "impact_hertz_fmax",
+                b,
+                s,
+                skin_of(b),
+                rel(got.f_max, f_ref),
+                w,
+            );
         }
     }
     // Chung–Ooi test 4, sliding branch (θ = 45° > 32.5°): rebound spin
     for &b in &backends {
         for &s in &sweep.safeties {
             let ((w_y, _), w) = timed(|| oblique_impact(45.0, s, b));
-            push(&mut rows, "chung_ooi_4_theta45_spin", b, s, skin_of(b), rel(w_y, oblique_reference(45.0).0), w);
+            push(
+                &mut rows,
+                "chung_ooi_4_theta45_spin",
+                b,
+                s,
+                skin_of(b),
+                rel(w_y, oblique_reference(45.0).0),
+                w,
+            );
         }
     }
     // incline, rolling at 20°
@@ -144,7 +234,15 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
         for &s in &sweep.safeties {
             let (a, w) = timed(|| incline_roll(20.0, s, b));
             let a_ref = 5.0 / 7.0 * 9.81 * 20f64.to_radians().sin();
-            push(&mut rows, "incline_roll_20deg", b, s, skin_of(b), rel(a, a_ref), w);
+            push(
+                &mut rows,
+                "incline_roll_20deg",
+                b,
+                s,
+                skin_of(b),
+                rel(a, a_ref),
+                w,
+            );
         }
     }
     if sweep.bulk_cases {
@@ -154,17 +252,52 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
         for &b in &backends {
             for &s in &sweep.safeties {
                 let (p, w) = timed(|| bed_base_pressure(0.3, s, b, None));
-                push(&mut rows, "bed_base_pressure", b, s, skin_of(b), rel(p, p_ref), w);
+                push(
+                    &mut rows,
+                    "bed_base_pressure",
+                    b,
+                    s,
+                    skin_of(b),
+                    rel(p, p_ref),
+                    w,
+                );
                 let (ke, w) = timed(|| drum_kinetic_energy(0.6, s, b, None));
-                push(&mut rows, "drum_kinetic_energy", b, s, skin_of(b), rel(ke, ke_ref), w);
+                push(
+                    &mut rows,
+                    "drum_kinetic_energy",
+                    b,
+                    s,
+                    skin_of(b),
+                    rel(ke, ke_ref),
+                    w,
+                );
             }
         }
         for &k in &sweep.skins {
             let skin_bed = Some(k * 0.01);
-            let (p, w) = timed(|| bed_base_pressure(0.3, DEFAULT_SAFETY, BackendKind::Kernel, skin_bed));
-            push(&mut rows, "bed_base_pressure_skin", BackendKind::Kernel, DEFAULT_SAFETY, k, rel(p, p_ref), w);
-            let (ke, w) = timed(|| drum_kinetic_energy(0.6, DEFAULT_SAFETY, BackendKind::Kernel, Some(k * 0.006)));
-            push(&mut rows, "drum_kinetic_energy_skin", BackendKind::Kernel, DEFAULT_SAFETY, k, rel(ke, ke_ref), w);
+            let (p, w) =
+                timed(|| bed_base_pressure(0.3, DEFAULT_SAFETY, BackendKind::Kernel, skin_bed));
+            push(
+                &mut rows,
+                "bed_base_pressure_skin",
+                BackendKind::Kernel,
+                DEFAULT_SAFETY,
+                k,
+                rel(p, p_ref),
+                w,
+            );
+            let (ke, w) = timed(|| {
+                drum_kinetic_energy(0.6, DEFAULT_SAFETY, BackendKind::Kernel, Some(k * 0.006))
+            });
+            push(
+                &mut rows,
+                "drum_kinetic_energy_skin",
+                BackendKind::Kernel,
+                DEFAULT_SAFETY,
+                k,
+                rel(ke, ke_ref),
+                w,
+            );
         }
     }
     rows
@@ -175,7 +308,11 @@ pub fn write_csv(rows: &[AccuracyRow], dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
     let mut out = String::from("case,backend,safety,skin_over_d,error,wall_s,default\n");
     for r in rows {
-        let _ = writeln!(out, "{},{},{},{},{:e},{:e},{}", r.case, r.backend, r.safety, r.skin_over_d, r.error, r.wall_s, r.default);
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{:e},{:e},{}",
+            r.case, r.backend, r.safety, r.skin_over_d, r.error, r.wall_s, r.default
+        );
     }
     write_atomic(&dir.join("accuracy.csv"), out.as_bytes())
 }
@@ -183,7 +320,7 @@ pub fn write_csv(rows: &[AccuracyRow], dir: &Path) -> Result<(), OutputError> {
 /// Write `accuracy.png` into `dir`: error against wall time, log–log, one panel per case,
 /// one series per backend (and knob), the default settings marked.
 pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::plot::PlotError> {
-    use crate::output::plot::{write_png, Figure, Panel, Series};
+    use crate::output::plot::{Figure, Panel, Series, write_png};
     let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
     cases.dedup();
     let panels = cases
@@ -203,13 +340,26 @@ pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::
                     .iter()
                     .map(|b| Series {
                         label: b.to_string(),
-                        points: mine.iter().filter(|r| r.backend == *b).map(|r| (r.wall_s, r.error)).collect(),
+                        points: mine
+                            .iter()
+                            .filter(|r| r.backend == *b)
+                            .map(|r| (r.wall_s, r.error))
+                            .collect(),
                     })
                     .collect(),
-                markers: mine.iter().filter(|r| r.default).map(|r| (r.wall_s, r.error, format!("default ({})", r.backend))).collect(),
+                markers: mine
+                    .iter()
+                    .filter(|r| r.default)
+                    .map(|r| (r.wall_s, r.error, format!("default ({})", r.backend)))
+                    .collect(),
             }
         })
         .collect();
-    let fig = Figure { title: "mixdem: error against run time".into(), panels, columns: 3, panel_size_px: (480, 360) };
+    let fig = Figure {
+        title: "mixdem: error against run time".into(),
+        panels,
+        columns: 3,
+        panel_size_px: (480, 360),
+    };
     write_png(&fig, &dir.join("accuracy.png"))
 }

@@ -7,7 +7,15 @@ use crate::model::*;
 use crate::run::{BackendKind, Simulation};
 
 /// A material with the given elastic constants and contact coefficients.
-pub fn material(name: &str, young: f64, poisson: f64, density: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
+pub fn material(
+    name: &str,
+    young: f64,
+    poisson: f64,
+    density: f64,
+    e: f64,
+    mu_s: f64,
+    mu_d: f64,
+) -> Material {
     Material {
         name: name.into(),
         young_pa: young,
@@ -38,7 +46,13 @@ pub fn laws(normal: NormalLawKind, tangential: TangentialLawKind, clamp: bool) -
 
 /// A model with the given materials (pair coefficients: min e, mean μ), laws, grains,
 /// walls and gravity.
-pub fn model(materials: Vec<Material>, laws: ContactLaws, grains: GrainSet, walls: Vec<Wall>, gravity: Vec3) -> Model {
+pub fn model(
+    materials: Vec<Material>,
+    laws: ContactLaws,
+    grains: GrainSet,
+    walls: Vec<Wall>,
+    gravity: Vec3,
+) -> Model {
     let mut pairs = Vec::new();
     for a in &materials {
         for b in &materials {
@@ -56,13 +70,17 @@ pub fn model(materials: Vec<Material>, laws: ContactLaws, grains: GrainSet, wall
         materials,
         pairs,
         laws,
-        species: vec![Species { name: "default".into() }],
+        species: vec![Species {
+            name: "default".into(),
+        }],
         grains,
         walls,
         control: RunControl {
             duration_s: 1.0,
             settle_s: 0.0,
-            dt: TimeStepChoice::Auto { safety: crate::dynamics::timestep::DEFAULT_SAFETY },
+            dt: TimeStepChoice::Auto {
+                safety: crate::dynamics::timestep::DEFAULT_SAFETY,
+            },
             expected_speed_m_s: 1.0,
             output_interval_s: 0.1,
             write_particles: false,
@@ -73,14 +91,28 @@ pub fn model(materials: Vec<Material>, laws: ContactLaws, grains: GrainSet, wall
 
 /// A plane wall of material `material`.
 pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
-    Wall { name: "plane".into(), material, shape: WallShape::Plane { point, normal } }
+    Wall {
+        name: "plane".into(),
+        material,
+        shape: WallShape::Plane { point, normal },
+    }
 }
 
 /// A simulation of the model on `backend` at time step dt (kernel: `threads`, `skin_m`).
-pub fn sim(m: &Model, backend: BackendKind, dt: f64, threads: Option<usize>, skin_m: Option<f64>) -> Simulation {
+pub fn sim(
+    m: &Model,
+    backend: BackendKind,
+    dt: f64,
+    threads: Option<usize>,
+    skin_m: Option<f64>,
+) -> Simulation {
     match backend {
         BackendKind::Rapier => Simulation::new(m, Box::new(RapierBackend::new(m)), dt),
-        BackendKind::Kernel => Simulation::new(m, Box::new(KernelBackend::new(m, KernelOptions { threads, skin_m })), dt),
+        BackendKind::Kernel => Simulation::new(
+            m,
+            Box::new(KernelBackend::new(m, KernelOptions { threads, skin_m })),
+            dt,
+        ),
     }
 }
 
@@ -127,6 +159,10 @@ pub fn small_bed(n: usize, layers: usize, d: f64, v: f64, seed: u64) -> Model {
         material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4),
         material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
     ];
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81))
 }

@@ -23,13 +23,29 @@ pub struct Impact {
 }
 
 /// The model of [`impact`] (without the starting gap).
-pub fn impact_model(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall: bool) -> Model {
+pub fn impact_model(
+    materials: Vec<Material>,
+    laws: ContactLaws,
+    r: f64,
+    v: f64,
+    wall: bool,
+) -> Model {
     let mut g = GrainSet::default();
     g.push(r, 0, 0, Vec3::new(r, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
     if !wall {
-        g.push(r, 0, 0, Vec3::new(4.0 * r, 0.0, 0.0), Vec3::new(v, 0.0, 0.0));
+        g.push(
+            r,
+            0,
+            0,
+            Vec3::new(4.0 * r, 0.0, 0.0),
+            Vec3::new(v, 0.0, 0.0),
+        );
     }
-    let walls = if wall { vec![plane(Vec3::ZERO, Vec3::X, 1)] } else { vec![] };
+    let walls = if wall {
+        vec![plane(Vec3::ZERO, Vec3::X, 1)]
+    } else {
+        vec![]
+    };
     let mut m = model(materials, laws, g, walls, Vec3::ZERO);
     m.control.expected_speed_m_s = if wall { v } else { 2.0 * v };
     m
@@ -38,21 +54,54 @@ pub fn impact_model(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64,
 /// One head-on impact along x, g = 0. With `wall`, grain 0 (material 0) hits a plane at
 /// x = 0 of material 1; otherwise two grains of material 0 approach with ±v. The start
 /// is 2.37 steps of approach from touching: an arbitrary phase of the step grid.
-pub fn impact(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall: bool, dt: f64, backend: BackendKind) -> Impact {
+pub fn impact(
+    materials: Vec<Material>,
+    laws: ContactLaws,
+    r: f64,
+    v: f64,
+    wall: bool,
+    dt: f64,
+    backend: BackendKind,
+) -> Impact {
     let mut g = GrainSet::default();
     let gap = 2.37 * v * dt;
     let walls = if wall {
-        g.push(r, 0, 0, Vec3::new(r + gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
+        g.push(
+            r,
+            0,
+            0,
+            Vec3::new(r + gap, 0.0, 0.0),
+            Vec3::new(-v, 0.0, 0.0),
+        );
         vec![plane(Vec3::ZERO, Vec3::X, 1)]
     } else {
-        g.push(r, 0, 0, Vec3::new(-(r + 0.5 * gap), 0.0, 0.0), Vec3::new(v, 0.0, 0.0));
-        g.push(r, 0, 0, Vec3::new(r + 0.5 * gap, 0.0, 0.0), Vec3::new(-v, 0.0, 0.0));
+        g.push(
+            r,
+            0,
+            0,
+            Vec3::new(-(r + 0.5 * gap), 0.0, 0.0),
+            Vec3::new(v, 0.0, 0.0),
+        );
+        g.push(
+            r,
+            0,
+            0,
+            Vec3::new(r + 0.5 * gap, 0.0, 0.0),
+            Vec3::new(-v, 0.0, 0.0),
+        );
         vec![]
     };
     let m = model(materials, laws, g, walls, Vec3::ZERO);
     let mut sim = sim(&m, backend, dt, Some(1), None);
-    let overlap = |s: &crate::dynamics::GrainState| if wall { r - s.x[0].x } else { 2.0 * r - (s.x[1].x - s.x[0].x) };
-    let rel_v = |s: &crate::dynamics::GrainState| if wall { -s.v[0].x } else { s.v[0].x - s.v[1].x };
+    let overlap = |s: &crate::dynamics::GrainState| {
+        if wall {
+            r - s.x[0].x
+        } else {
+            2.0 * r - (s.x[1].x - s.x[0].x)
+        }
+    };
+    let rel_v =
+        |s: &crate::dynamics::GrainState| if wall { -s.v[0].x } else { s.v[0].x - s.v[1].x };
     let v_in = rel_v(&sim.state);
     let ke_in = sim.state.ke_trans();
     let (mut t_start, mut t_end) = (None, None);
@@ -72,7 +121,8 @@ pub fn impact(materials: Vec<Material>, laws: ContactLaws, r: f64, v: f64, wall:
         f_max = f_max.max(sim.state.f[0].length());
         d_max = d_max.max(d);
         prev = d;
-        let released = t_start.is_some() && sim.state.f[0].length() == 0.0 && rel_v(&sim.state) < 0.0;
+        let released =
+            t_start.is_some() && sim.state.f[0].length() == 0.0 && rel_v(&sim.state) < 0.0;
         if t_end.is_some() || released {
             steps_after += 1;
             if steps_after > 3 {
@@ -103,7 +153,11 @@ pub fn oblique_impact(theta_deg: f64, safety: f64, backend: BackendKind) -> (f64
         material("al-oxide", 380e9, 0.23, 4000.0, 0.98, 0.092, 0.092),
         material("al-alloy", 70e9, 0.33, 2700.0, 0.98, 0.092, 0.092),
     ];
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     let mut g = GrainSet::default();
     let vel = Vec3::new(v * th.sin(), 0.0, -v * th.cos());
     g.push(r, 0, 0, Vec3::new(0.0, 0.0, r), vel);
@@ -130,7 +184,10 @@ pub fn oblique_impact(theta_deg: f64, safety: f64, backend: BackendKind) -> (f64
 pub fn oblique_reference(theta_deg: f64) -> (f64, f64) {
     let (r, v, mu, e) = (0.0025, 3.9, 0.092, 0.98);
     let th = theta_deg.to_radians();
-    (2.5 * mu * (1.0 + e) * v * th.cos() / r, 1.0 - mu * (1.0 + e) / th.tan())
+    (
+        2.5 * mu * (1.0 + e) * v * th.cos() / r,
+        1.0 - mu * (1.0 + e) / th.tan(),
+    )
 }
 
 /// A sphere (r = 5 mm, E = 1e7 Pa, μ = 0.5) starting at rest at its equilibrium overlap on
@@ -140,13 +197,23 @@ pub fn incline_roll(theta_deg: f64, safety: f64, backend: BackendKind) -> f64 {
     let (r, rho, g0) = (0.005, 2500.0, 9.81);
     let th = theta_deg.to_radians();
     let mats = vec![material("glass", 1e7, 0.25, rho, 0.5, 0.5, 0.5), rigid()];
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     let e_star = 1e7 / (1.0 - 0.25f64 * 0.25);
     let w = sphere_mass(r, rho) * g0 * th.cos();
     let delta = (3.0 * w / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
     let mut g = GrainSet::default();
     g.push(r, 0, 0, Vec3::new(0.0, 0.0, r - delta), Vec3::ZERO);
-    let m = model(mats, l, g, vec![plane(Vec3::ZERO, Vec3::Z, 1)], g0 * Vec3::new(th.sin(), 0.0, -th.cos()));
+    let m = model(
+        mats,
+        l,
+        g,
+        vec![plane(Vec3::ZERO, Vec3::Z, 1)],
+        g0 * Vec3::new(th.sin(), 0.0, -th.cos()),
+    );
     let mut s = sim(&m, backend, auto_dt(&m, safety), Some(1), None);
     let mut v1 = None;
     while s.state.time < 0.2 {
@@ -173,7 +240,11 @@ pub fn bed_base_pressure(t_s: f64, safety: f64, backend: BackendKind, skin_m: Op
     let force: f64 = (0..st.len())
         .map(|i| {
             let d = st.radius[i] - st.x[i].z;
-            if d > 0.0 { 4.0 / 3.0 * e_star * st.radius[i].sqrt() * d.powf(1.5) } else { 0.0 }
+            if d > 0.0 {
+                4.0 / 3.0 * e_star * st.radius[i].sqrt() * d.powf(1.5)
+            } else {
+                0.0
+            }
         })
         .sum();
     force / (side * side)
@@ -182,7 +253,12 @@ pub fn bed_base_pressure(t_s: f64, safety: f64, backend: BackendKind, skin_m: Op
 /// Mean kinetic energy (J) over the second half of a `t_s` run of a rotating drum:
 /// radius 60 mm, depth 30 mm, axis along y, 4 rad/s (Froude number ω²R/g = 0.1,
 /// cascading), 240 grains of 6 mm loaded as a lattice in its lower half.
-pub fn drum_kinetic_energy(t_s: f64, safety: f64, backend: BackendKind, skin_m: Option<f64>) -> f64 {
+pub fn drum_kinetic_energy(
+    t_s: f64,
+    safety: f64,
+    backend: BackendKind,
+    skin_m: Option<f64>,
+) -> f64 {
     let (radius, depth, d) = (0.06, 0.03, 0.006);
     let mut g = GrainSet::default();
     let sp = 1.1 * d;
@@ -190,7 +266,11 @@ pub fn drum_kinetic_energy(t_s: f64, safety: f64, backend: BackendKind, skin_m: 
     'fill: for iz in 0..20 {
         for ix in 0..20 {
             for iy in 0..4 {
-                let p = Vec3::new(-0.045 + ix as f64 * sp, 0.006 + iy as f64 * sp, -0.05 + iz as f64 * sp);
+                let p = Vec3::new(
+                    -0.045 + ix as f64 * sp,
+                    0.006 + iy as f64 * sp,
+                    -0.05 + iz as f64 * sp,
+                );
                 if (p.x * p.x + p.z * p.z).sqrt() < radius - d {
                     g.push(0.5 * d, 0, 0, p, Vec3::ZERO);
                     k += 1;
@@ -214,9 +294,20 @@ pub fn drum_kinetic_energy(t_s: f64, safety: f64, backend: BackendKind, skin_m: 
             angular_velocity_rad_s: 4.0,
         },
     };
-    let walls = vec![drum, plane(Vec3::ZERO, Vec3::Y, 1), plane(Vec3::new(0.0, depth, 0.0), -Vec3::Y, 1)];
-    let mats = vec![material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4), material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4)];
-    let l = laws(NormalLawKind::HertzMindlin, TangentialLawKind::Mindlin, true);
+    let walls = vec![
+        drum,
+        plane(Vec3::ZERO, Vec3::Y, 1),
+        plane(Vec3::new(0.0, depth, 0.0), -Vec3::Y, 1),
+    ];
+    let mats = vec![
+        material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
+    ];
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
     let mut m = model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81));
     m.control.expected_speed_m_s = 4.0 * radius + (2.0 * 9.81 * 2.0 * radius).sqrt();
     let mut s = sim(&m, backend, auto_dt(&m, safety), None, skin_m);

@@ -19,7 +19,11 @@ pub struct AnalyticContact {
 #[inline]
 pub fn plane_contact(c: Vec3, r: f64, p: Vec3, n: Vec3) -> Option<AnalyticContact> {
     let overlap = r - (c - p).dot(n);
-    (overlap > 0.0).then_some(AnalyticContact { feature: 0, normal: -n, overlap })
+    (overlap > 0.0).then_some(AnalyticContact {
+        feature: 0,
+        normal: -n,
+        overlap,
+    })
 }
 
 /// A finite cylinder seen from inside (see `model::WallShape::Cylinder`).
@@ -45,7 +49,11 @@ impl Cylinder {
     /// Velocity of the wall at point `p` (m/s): ω a × (p − base).
     #[inline]
     pub fn velocity_at(&self, p: Vec3) -> Vec3 {
-        if self.omega == 0.0 { Vec3::ZERO } else { (self.omega * self.axis).cross(p - self.base) }
+        if self.omega == 0.0 {
+            Vec3::ZERO
+        } else {
+            (self.omega * self.axis).cross(p - self.base)
+        }
     }
 
     /// The cylinder of a model wall shape, if it is one.
@@ -79,12 +87,20 @@ impl Cylinder {
         let h = rel.dot(self.axis);
         let radial = rel - h * self.axis;
         let rho = radial.length();
-        let e_r = if rho > 0.0 { radial / rho } else { self.axis.any_orthonormal_vector() };
+        let e_r = if rho > 0.0 {
+            radial / rho
+        } else {
+            self.axis.any_orthonormal_vector()
+        };
         // side: from the bottom plane to the rim
         if (0.0..=self.height).contains(&h) {
             let overlap = r - (self.radius - rho);
             if overlap > 0.0 {
-                out.push(AnalyticContact { feature: 0, normal: e_r, overlap });
+                out.push(AnalyticContact {
+                    feature: 0,
+                    normal: e_r,
+                    overlap,
+                });
             }
         }
         if !self.bottom || h.abs() >= r || rho - r >= self.radius {
@@ -94,7 +110,11 @@ impl Cylinder {
             // the flat annulus, from above (h > 0) or below
             let overlap = r - h.abs();
             let normal = if h >= 0.0 { -self.axis } else { self.axis };
-            out.push(AnalyticContact { feature: 1, normal, overlap });
+            out.push(AnalyticContact {
+                feature: 1,
+                normal,
+                overlap,
+            });
         } else if self.orifice > 0.0 {
             // over the hole: the rim circle's closest point
             let p = self.orifice * e_r;
@@ -102,7 +122,11 @@ impl Cylinder {
             let dist = d.length();
             let overlap = r - dist;
             if overlap > 0.0 && dist > 0.0 {
-                out.push(AnalyticContact { feature: 2, normal: -d / dist, overlap });
+                out.push(AnalyticContact {
+                    feature: 2,
+                    normal: -d / dist,
+                    overlap,
+                });
             }
         }
     }
@@ -113,7 +137,15 @@ mod tests {
     use super::*;
 
     fn silo() -> Cylinder {
-        Cylinder { base: Vec3::ZERO, axis: Vec3::Z, radius: 0.15, height: 0.5, bottom: true, orifice: 0.05, omega: 0.0 }
+        Cylinder {
+            base: Vec3::ZERO,
+            axis: Vec3::Z,
+            radius: 0.15,
+            height: 0.5,
+            bottom: true,
+            orifice: 0.05,
+            omega: 0.0,
+        }
     }
 
     #[test]

@@ -3,4 +3,4 @@
 
 mod bulk;
 
-pub use bulk::{coordination, packing_fraction, BulkRegion};
+pub use bulk::{BulkRegion, coordination, packing_fraction};

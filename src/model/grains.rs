@@ -40,7 +40,14 @@ impl GrainSet {
     }
 
     /// Append one grain.
-    pub fn push(&mut self, radius: f64, material: u16, species: u16, position: Vec3, velocity: Vec3) {
+    pub fn push(
+        &mut self,
+        radius: f64,
+        material: u16,
+        species: u16,
+        position: Vec3,
+        velocity: Vec3,
+    ) {
         self.radius.push(radius);
         self.material.push(material);
         self.species.push(species);

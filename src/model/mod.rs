@@ -9,9 +9,7 @@ mod laws;
 mod walls;
 
 pub use grains::{GrainSet, Species};
-pub use laws::{
-    ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind,
-};
+pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
 pub use walls::{Wall, WallShape};
 
 use crate::math::Vec3;

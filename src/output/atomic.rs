@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 
 /// An output file could not be written.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {source}. Check that the output folder exists, is writable and that the disk is not full")]
+#[error(
+    "cannot write {path}: {source}. Check that the output folder exists, is writable and that the disk is not full"
+)]
 pub struct OutputError {
     /// The file.
     pub path: PathBuf,
@@ -17,7 +19,10 @@ pub struct OutputError {
 impl OutputError {
     /// Wrap an io error for `path`.
     pub fn new(path: &Path, source: std::io::Error) -> Self {
-        OutputError { path: path.to_path_buf(), source }
+        OutputError {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 }
 

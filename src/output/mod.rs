@@ -4,9 +4,9 @@
 
 mod atomic;
 mod particles;
-mod summary;
 pub mod plot;
+mod summary;
 
-pub use atomic::{write_atomic, OutputError};
+pub use atomic::{OutputError, write_atomic};
 pub use particles::write_particles;
 pub use summary::{SummaryRow, SummaryWriter};

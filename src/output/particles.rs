@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{write_atomic, OutputError};
+use super::{OutputError, write_atomic};
 use crate::dynamics::GrainState;
 
 /// Write the snapshot of `s` to `path` (columns with SI units in the header).

@@ -43,7 +43,10 @@ impl SummaryWriter {
     /// Create the file (replacing an old one) and write the header.
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         let f = File::create(path).map_err(|e| OutputError::new(path, e))?;
-        let mut w = SummaryWriter { path: path.to_path_buf(), out: BufWriter::new(f) };
+        let mut w = SummaryWriter {
+            path: path.to_path_buf(),
+            out: BufWriter::new(f),
+        };
         w.write_raw(HEADER)?;
         Ok(w)
     }
@@ -52,8 +55,16 @@ impl SummaryWriter {
     pub fn write(&mut self, r: &SummaryRow) -> Result<(), OutputError> {
         let line = format!(
             "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e}\n",
-            r.t_s, r.step, r.ke_trans_j, r.ke_rot_j, r.pe_grav_j, r.contacts, r.wall_contacts,
-            r.max_overlap_over_d, r.coordination, r.max_speed_m_s
+            r.t_s,
+            r.step,
+            r.ke_trans_j,
+            r.ke_rot_j,
+            r.pe_grav_j,
+            r.contacts,
+            r.wall_contacts,
+            r.max_overlap_over_d,
+            r.coordination,
+            r.max_speed_m_s
         );
         self.write_raw(&line)
     }

@@ -5,15 +5,15 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use super::Simulation;
 use super::guard::{self, Instability};
 use super::timestep::{self, TimeStep, UnstableTimeStep};
-use super::Simulation;
+use crate::backend::Backend;
 use crate::backend::kernel::{KernelBackend, KernelOptions};
 use crate::backend::rapier::RapierBackend;
-use crate::backend::Backend;
 use crate::contact::PairTable;
 use crate::model::Model;
-use crate::output::{write_atomic, write_particles, OutputError, SummaryRow, SummaryWriter};
+use crate::output::{OutputError, SummaryRow, SummaryWriter, write_atomic, write_particles};
 
 /// Which backend finds the contacts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -79,7 +79,13 @@ pub struct RunReport {
 pub fn make_backend(kind: BackendKind, model: &Model, threads: Option<usize>) -> Box<dyn Backend> {
     match kind {
         BackendKind::Rapier => Box::new(RapierBackend::new(model)),
-        BackendKind::Kernel => Box::new(KernelBackend::new(model, KernelOptions { threads, skin_m: None })),
+        BackendKind::Kernel => Box::new(KernelBackend::new(
+            model,
+            KernelOptions {
+                threads,
+                skin_m: None,
+            },
+        )),
     }
 }
 
@@ -100,7 +106,11 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
     write_run_json(model, opts, &dt, None)?;
 
     let started = Instant::now();
-    let mut sim = Simulation::new(model, make_backend(opts.backend, model, opts.threads), dt.dt_s);
+    let mut sim = Simulation::new(
+        model,
+        make_backend(opts.backend, model, opts.threads),
+        dt.dt_s,
+    );
     let mut summary = SummaryWriter::create(&dir.join("summary.csv"))?;
     let bar = progress_bar(opts.progress, steps);
     let mut frame = 0usize;
@@ -110,7 +120,10 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
         let row = summary_row(sim, model);
         summary.write(&row)?;
         if model.control.write_particles {
-            write_particles(&dir.join("particles").join(format!("{:06}.csv", *frame)), &sim.state)?;
+            write_particles(
+                &dir.join("particles").join(format!("{:06}.csv", *frame)),
+                &sim.state,
+            )?;
         }
         *frame += 1;
         Ok(row.ke_trans_j + row.ke_rot_j)
@@ -131,7 +144,11 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
     }
     bar.finish_and_clear();
     let report = RunReport {
-        status: if instability.is_some() { "unstable" } else { "completed" },
+        status: if instability.is_some() {
+            "unstable"
+        } else {
+            "completed"
+        },
         instability,
         steps: sim.state.step,
         time_s: sim.state.time,
@@ -156,7 +173,11 @@ fn summary_row(sim: &Simulation, model: &Model) -> SummaryRow {
         contacts: st.grain_contacts,
         wall_contacts: st.wall_contacts,
         max_overlap_over_d: st.max_overlap_over_d,
-        coordination: if s.is_empty() { 0.0 } else { 2.0 * st.grain_contacts as f64 / s.len() as f64 },
+        coordination: if s.is_empty() {
+            0.0
+        } else {
+            2.0 * st.grain_contacts as f64 / s.len() as f64
+        },
         max_speed_m_s: s.v.iter().map(|v| v.length()).fold(0.0, f64::max),
     }
 }
@@ -173,7 +194,12 @@ fn progress_bar(show: bool, steps: u64) -> ProgressBar {
     bar
 }
 
-fn write_run_json(model: &Model, opts: &RunOptions, dt: &TimeStep, report: Option<&RunReport>) -> Result<(), OutputError> {
+fn write_run_json(
+    model: &Model,
+    opts: &RunOptions,
+    dt: &TimeStep,
+    report: Option<&RunReport>,
+) -> Result<(), OutputError> {
     let mut resolved = serde_json::to_value(model).unwrap_or(serde_json::Value::Null);
     if let Some(obj) = resolved.as_object_mut() {
         obj.remove("grains"); // the grains are in particles/000000.csv

@@ -5,5 +5,5 @@ pub mod guard;
 pub mod simulation;
 pub mod timestep;
 
-pub use driver::{run, BackendKind, RunError, RunOptions, RunReport};
+pub use driver::{BackendKind, RunError, RunOptions, RunReport, run};
 pub use simulation::Simulation;

@@ -31,10 +31,15 @@ impl Simulation {
         let mut sim = Simulation {
             state: GrainState::new(model),
             interactions,
-            integrator: VelocityVerlet { dt, gravity: model.gravity, track_orientation: false },
+            integrator: VelocityVerlet {
+                dt,
+                gravity: model.gravity,
+                track_orientation: false,
+            },
             backend,
         };
-        sim.backend.compute_forces(&mut sim.state, &mut sim.interactions);
+        sim.backend
+            .compute_forces(&mut sim.state, &mut sim.interactions);
         sim.interactions.correct_edges = true;
         sim
     }
@@ -42,7 +47,8 @@ impl Simulation {
     /// Advance one time step.
     pub fn step(&mut self) {
         self.integrator.kick_drift(&mut self.state);
-        self.backend.compute_forces(&mut self.state, &mut self.interactions);
+        self.backend
+            .compute_forces(&mut self.state, &mut self.interactions);
         self.integrator.kick(&mut self.state);
     }
 

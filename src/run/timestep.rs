@@ -1,7 +1,7 @@
 //! Choosing the run's time step from the model (see `dynamics::timestep` for the limits).
 
 use crate::contact::PairTable;
-use crate::dynamics::timestep::{limits, Limits};
+use crate::dynamics::timestep::{Limits, limits};
 use crate::model::{Model, TimeStepChoice};
 
 /// The chosen time step and how.
@@ -35,13 +35,21 @@ pub struct UnstableTimeStep {
 }
 
 /// Choose dt for `model`; refuse a fixed dt above the stability bound unless `allow_unstable`.
-pub fn choose(model: &Model, laws: &PairTable, allow_unstable: bool) -> Result<TimeStep, UnstableTimeStep> {
+pub fn choose(
+    model: &Model,
+    laws: &PairTable,
+    allow_unstable: bool,
+) -> Result<TimeStep, UnstableTimeStep> {
     let lim = limits(model, laws);
     let auto = |safety: f64| safety * lim.min();
     let ts = match model.control.dt {
-        TimeStepChoice::Auto { safety } => {
-            TimeStep { dt_s: auto(safety), how: "auto", safety: Some(safety), limits: lim, dt_over_stability: 0.0 }
-        }
+        TimeStepChoice::Auto { safety } => TimeStep {
+            dt_s: auto(safety),
+            how: "auto",
+            safety: Some(safety),
+            limits: lim,
+            dt_over_stability: 0.0,
+        },
         TimeStepChoice::Fixed { dt_s } => {
             if dt_s > lim.stability_s && !allow_unstable {
                 return Err(UnstableTimeStep {
@@ -50,8 +58,17 @@ pub fn choose(model: &Model, laws: &PairTable, allow_unstable: bool) -> Result<T
                     suggest: auto(crate::dynamics::timestep::DEFAULT_SAFETY),
                 });
             }
-            TimeStep { dt_s, how: "fixed", safety: None, limits: lim, dt_over_stability: 0.0 }
+            TimeStep {
+                dt_s,
+                how: "fixed",
+                safety: None,
+                limits: lim,
+                dt_over_stability: 0.0,
+            }
         }
     };
-    Ok(TimeStep { dt_over_stability: ts.dt_s / lim.stability_s, ..ts })
+    Ok(TimeStep {
+        dt_over_stability: ts.dt_s / lim.stability_s,
+        ..ts
+    })
 }

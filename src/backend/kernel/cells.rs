@@ -31,10 +31,19 @@ impl CellGrid {
             }
             side *= 1.5;
         };
-        let mut grid = CellGrid { origin: lo, inv: 1.0 / side, dims, start: Vec::new(), items: Vec::new() };
+        let mut grid = CellGrid {
+            origin: lo,
+            inv: 1.0 / side,
+            dims,
+            start: Vec::new(),
+            items: Vec::new(),
+        };
         let ncell = dims[0] * dims[1] * dims[2];
         let mut count = vec![0u32; ncell + 1];
-        let cells: Vec<usize> = points.iter().map(|p| grid.index(grid.cell_of(*p))).collect();
+        let cells: Vec<usize> = points
+            .iter()
+            .map(|p| grid.index(grid.cell_of(*p)))
+            .collect();
         for &c in &cells {
             count[c + 1] += 1;
         }
@@ -58,7 +67,11 @@ impl CellGrid {
         let r = (p - self.origin) * self.inv;
         [0, 1, 2].map(|k| {
             let c = r[k].floor();
-            if c.is_nan() || c < 0.0 { 0 } else { (c as usize).min(self.dims[k] - 1) }
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(self.dims[k] - 1)
+            }
         })
     }
 
@@ -92,7 +105,11 @@ fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
         lo = lo.min(*p);
         hi = hi.max(*p);
     }
-    if lo.x > hi.x { (Vec3::ZERO, Vec3::ZERO) } else { (lo, hi) }
+    if lo.x > hi.x {
+        (Vec3::ZERO, Vec3::ZERO)
+    } else {
+        (lo, hi)
+    }
 }
 
 #[cfg(test)]
@@ -103,7 +120,9 @@ mod tests {
     #[test]
     fn finds_every_pair_within_a_cell_side() {
         let mut rng = Rng::new(3);
-        let mut pts: Vec<Vec3> = (0..500).map(|_| Vec3::new(rng.uniform(), rng.uniform(), rng.uniform())).collect();
+        let mut pts: Vec<Vec3> = (0..500)
+            .map(|_| Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()))
+            .collect();
         pts.push(Vec3::new(50.0, -30.0, 7.0)); // a far outlier
         pts.push(Vec3::new(50.05, -30.0, 7.0));
         let cut = 0.1;

@@ -22,10 +22,12 @@ use rayon::prelude::*;
 
 use crate::backend::Backend;
 use crate::contact::ContactState;
-use crate::dynamics::{evaluate_pair, grain_pair, GrainForces, GrainState, Interactions, PairForces, StepStats};
+use crate::dynamics::{
+    GrainForces, GrainState, Interactions, PairForces, StepStats, evaluate_pair, grain_pair,
+};
 use crate::math::Vec3;
 use crate::model::Model;
-use walls::{build_walls, KernelWall, Scratch, WallPass, WallSlot};
+use walls::{KernelWall, Scratch, WallPass, WallSlot, build_walls};
 
 /// Settings of the kernel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,7 +68,12 @@ impl KernelBackend {
             wall_slots: vec![Vec::new(); n],
             wall_out: vec![Default::default(); n],
             // building a pool fails only if the OS refuses threads; fall back to one thread
-            pool: pool.build().unwrap_or_else(|_| rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one thread")),
+            pool: pool.build().unwrap_or_else(|_| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .expect("one thread")
+            }),
             step: 0,
         }
     }
@@ -121,54 +128,67 @@ impl Backend for KernelBackend {
                 }
             });
             if !walls.is_empty() {
-                let pass = WallPass { walls, wall_material, laws, dt, correct, step };
-                slots.par_iter_mut().zip(wall_out.par_iter_mut()).enumerate().for_each_init(
-                    Scratch::default,
-                    |scr, (i, (sl, out))| *out = pass.grain(st, i, sl, scr),
-                );
+                let pass = WallPass {
+                    walls,
+                    wall_material,
+                    laws,
+                    dt,
+                    correct,
+                    step,
+                };
+                slots
+                    .par_iter_mut()
+                    .zip(wall_out.par_iter_mut())
+                    .enumerate()
+                    .for_each_init(Scratch::default, |scr, (i, (sl, out))| {
+                        *out = pass.grain(st, i, sl, scr)
+                    });
             }
             // each grain sums its own entries, then those where it is second, in order
-            let (entries, own, rev_start, rev) = (&list.entries, &list.own, &list.rev_start, &list.rev);
+            let (entries, own, rev_start, rev) =
+                (&list.entries, &list.own, &list.rev_start, &list.rev);
             let has_walls = !walls.is_empty();
-            let grain_stats = s
-                .f
-                .par_iter_mut()
-                .zip(s.t.par_iter_mut())
-                .zip(s.impulse.par_iter_mut())
-                .enumerate()
-                .with_min_len(256)
-                .map(|(i, ((f, t), imp))| {
-                    let mut st = StepStats::default();
-                    let (mut fi, mut ti, mut ji) = if has_walls {
-                        let w = &wall_out[i].0;
-                        (w.force, w.torque, w.impulse)
-                    } else {
-                        (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
-                    };
-                    for e in &entries[own[i] as usize..own[i + 1] as usize] {
-                        if e.active {
-                            st.grain_contacts += 1;
-                            st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
-                            fi += e.out.force_i;
-                            ti += e.out.torque_i;
-                            ji += e.out.impulse_i;
+            let grain_stats =
+                s.f.par_iter_mut()
+                    .zip(s.t.par_iter_mut())
+                    .zip(s.impulse.par_iter_mut())
+                    .enumerate()
+                    .with_min_len(256)
+                    .map(|(i, ((f, t), imp))| {
+                        let mut st = StepStats::default();
+                        let (mut fi, mut ti, mut ji) = if has_walls {
+                            let w = &wall_out[i].0;
+                            (w.force, w.torque, w.impulse)
+                        } else {
+                            (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+                        };
+                        for e in &entries[own[i] as usize..own[i + 1] as usize] {
+                            if e.active {
+                                st.grain_contacts += 1;
+                                st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
+                                fi += e.out.force_i;
+                                ti += e.out.torque_i;
+                                ji += e.out.impulse_i;
+                            }
                         }
-                    }
-                    for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
-                        let e = &entries[k as usize];
-                        if e.active {
-                            fi -= e.out.force_i;
-                            ti += e.out.torque_j;
-                            ji -= e.out.impulse_i;
+                        for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
+                            let e = &entries[k as usize];
+                            if e.active {
+                                fi -= e.out.force_i;
+                                ti += e.out.torque_j;
+                                ji -= e.out.impulse_i;
+                            }
                         }
-                    }
-                    *f = fi;
-                    *t = ti;
-                    *imp = ji;
-                    st
-                })
+                        *f = fi;
+                        *t = ti;
+                        *imp = ji;
+                        st
+                    })
+                    .reduce(StepStats::default, StepStats::merge);
+            let wall_stats = wall_out
+                .par_iter()
+                .map(|o| o.1)
                 .reduce(StepStats::default, StepStats::merge);
-            let wall_stats = wall_out.par_iter().map(|o| o.1).reduce(StepStats::default, StepStats::merge);
             grain_stats.merge(wall_stats)
         });
         ia.stats = stats;

@@ -51,14 +51,20 @@ pub struct NeighbourList {
 impl NeighbourList {
     /// An empty list with the given skin; the first `update` builds it.
     pub fn new(skin: f64) -> Self {
-        NeighbourList { skin, ..Default::default() }
+        NeighbourList {
+            skin,
+            ..Default::default()
+        }
     }
 
     /// Rebuild if needed; returns true if it did.
     pub fn update(&mut self, s: &GrainState) -> bool {
         let limit = 0.25 * self.skin * self.skin;
         let stale = self.x_ref.len() != s.len()
-            || s.x.iter().zip(&self.x_ref).any(|(x, r)| (*x - *r).length_squared() > limit);
+            || s.x
+                .iter()
+                .zip(&self.x_ref)
+                .any(|(x, r)| (*x - *r).length_squared() > limit);
         if stale {
             self.rebuild(s);
         }
@@ -99,7 +105,11 @@ impl NeighbourList {
                 while k < olds.len() && olds[k].j < j {
                     k += 1;
                 }
-                let mut e = Entry { i: i as u32, j, ..Default::default() };
+                let mut e = Entry {
+                    i: i as u32,
+                    j,
+                    ..Default::default()
+                };
                 if k < olds.len() && olds[k].j == j {
                     e.active = olds[k].active;
                     e.state = olds[k].state;

@@ -4,10 +4,12 @@
 use std::sync::Arc;
 
 use crate::contact::{ContactState, PairTable};
-use crate::dynamics::{evaluate_wall, wall_contact, GrainForces, GrainState, StepStats, WallContact};
+use crate::dynamics::{
+    GrainForces, GrainState, StepStats, WallContact, evaluate_wall, wall_contact,
+};
 use crate::geometry::mesh::TriMeshData;
-use crate::geometry::mesh_contact::{sphere_mesh_contacts, MeshContact, MeshTopology};
-use crate::geometry::walls::{plane_contact, AnalyticContact, Cylinder};
+use crate::geometry::mesh_contact::{MeshContact, MeshTopology, sphere_mesh_contacts};
+use crate::geometry::walls::{AnalyticContact, Cylinder, plane_contact};
 use crate::math::Vec3;
 use crate::model::{Model, WallShape};
 
@@ -42,7 +44,13 @@ impl TriangleGrid {
             }
             side *= 1.5;
         };
-        let mut g = TriangleGrid { origin: lo, inv: 1.0 / side, dims, start: Vec::new(), items: Vec::new() };
+        let mut g = TriangleGrid {
+            origin: lo,
+            inv: 1.0 / side,
+            dims,
+            start: Vec::new(),
+            items: Vec::new(),
+        };
         let mut cells: Vec<Vec<u32>> = vec![Vec::new(); dims[0] * dims[1] * dims[2]];
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let (a, b) = tri_box(tri);
@@ -67,7 +75,11 @@ impl TriangleGrid {
         let r = (p - self.origin) * self.inv;
         [0, 1, 2].map(|k| {
             let c = r[k].floor();
-            if c.is_nan() || c < 0.0 { 0 } else { (c as usize).min(self.dims[k] - 1) }
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(self.dims[k] - 1)
+            }
         })
     }
 
@@ -78,12 +90,17 @@ impl TriangleGrid {
     /// Triangles whose cells overlap the box around a sphere, sorted, no duplicates.
     pub fn candidates(&self, c: Vec3, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        let (ca, cb) = (self.cell_of(c - Vec3::splat(r)), self.cell_of(c + Vec3::splat(r)));
+        let (ca, cb) = (
+            self.cell_of(c - Vec3::splat(r)),
+            self.cell_of(c + Vec3::splat(r)),
+        );
         for z in ca[2]..=cb[2] {
             for y in ca[1]..=cb[1] {
                 for x in ca[0]..=cb[0] {
                     let i = self.index([x, y, z]);
-                    out.extend_from_slice(&self.items[self.start[i] as usize..self.start[i + 1] as usize]);
+                    out.extend_from_slice(
+                        &self.items[self.start[i] as usize..self.start[i + 1] as usize],
+                    );
                 }
             }
         }
@@ -121,8 +138,13 @@ pub fn build_walls(model: &Model) -> Vec<KernelWall> {
         .walls
         .iter()
         .map(|w| match &w.shape {
-            WallShape::Plane { point, normal } => KernelWall::Plane { point: *point, normal: *normal },
-            WallShape::Cylinder { .. } => KernelWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder")),
+            WallShape::Plane { point, normal } => KernelWall::Plane {
+                point: *point,
+                normal: *normal,
+            },
+            WallShape::Cylinder { .. } => {
+                KernelWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
+            }
             WallShape::Mesh { mesh, .. } => KernelWall::Mesh {
                 mesh: mesh.clone(),
                 topo: MeshTopology::new(mesh),
@@ -168,7 +190,13 @@ pub struct WallPass<'a> {
 
 impl WallPass<'_> {
     /// All wall contacts of grain `i`; updates its slots and drops the ended ones.
-    pub fn grain(&self, s: &GrainState, i: usize, slots: &mut Vec<WallSlot>, scr: &mut Scratch) -> (GrainForces, StepStats) {
+    pub fn grain(
+        &self,
+        s: &GrainState,
+        i: usize,
+        slots: &mut Vec<WallSlot>,
+        scr: &mut Scratch,
+    ) -> (GrainForces, StepStats) {
         let (c, r) = (s.x[i], s.radius[i]);
         let mut acc = GrainForces::default();
         let mut stats = StepStats::default();
@@ -196,8 +224,22 @@ impl WallPass<'_> {
                         for v in mesh.triangles[mc.triangle as usize] {
                             scr.nbrs.extend_from_slice(topo.vertex_triangles(v));
                         }
-                        let pc = AnalyticContact { feature: mc.triangle, normal: -mc.normal, overlap: mc.overlap };
-                        self.one(s, i, w, &pc, Vec3::ZERO, &scr.nbrs, slots, &mut acc, &mut stats);
+                        let pc = AnalyticContact {
+                            feature: mc.triangle,
+                            normal: -mc.normal,
+                            overlap: mc.overlap,
+                        };
+                        self.one(
+                            s,
+                            i,
+                            w,
+                            &pc,
+                            Vec3::ZERO,
+                            &scr.nbrs,
+                            slots,
+                            &mut acc,
+                            &mut stats,
+                        );
                     }
                 }
             }
@@ -225,7 +267,10 @@ impl WallPass<'_> {
         if idx.is_none() && !neighbours.is_empty() {
             // a mesh contact moving onto an adjacent triangle keeps its history
             idx = slots.iter().position(|sl| {
-                sl.wall == wall && sl.step + 1 == self.step && sl.sub != sub && neighbours.contains(&sl.sub)
+                sl.wall == wall
+                    && sl.step + 1 == self.step
+                    && sl.sub != sub
+                    && neighbours.contains(&sl.sub)
             });
             if let Some(k) = idx {
                 slots[k].sub = sub;
@@ -233,11 +278,22 @@ impl WallPass<'_> {
             }
         }
         let k = idx.unwrap_or_else(|| {
-            slots.push(WallSlot { wall, sub, step: self.step, state: ContactState::default() });
+            slots.push(WallSlot {
+                wall,
+                sub,
+                step: self.step,
+                state: ContactState::default(),
+            });
             slots.len() - 1
         });
         slots[k].step = self.step;
-        let wc = WallContact { wall: w, sub, normal: pc.normal, overlap: pc.overlap, wall_velocity };
+        let wc = WallContact {
+            wall: w,
+            sub,
+            normal: pc.normal,
+            overlap: pc.overlap,
+            wall_velocity,
+        };
         let pair = wall_contact(s, i, &wc, self.dt);
         let law = self.laws.get(s.material[i], self.wall_material[w]);
         let g = evaluate_wall(&pair, law, &mut slots[k].state, new, self.dt, self.correct);
@@ -245,7 +301,9 @@ impl WallPass<'_> {
         acc.torque += g.torque;
         acc.impulse += g.impulse;
         stats.wall_contacts += 1;
-        stats.max_overlap_over_d = stats.max_overlap_over_d.max(pc.overlap / (2.0 * r_of(s, i)));
+        stats.max_overlap_over_d = stats
+            .max_overlap_over_d
+            .max(pc.overlap / (2.0 * r_of(s, i)));
     }
 }
 

@@ -9,8 +9,8 @@ use super::DemHooks;
 use crate::backend::Backend;
 use crate::dynamics::{GrainState, Interactions, WallContact};
 use crate::geometry::mesh::TriMeshData;
-use crate::geometry::mesh_contact::{sphere_mesh_contacts, MeshContact, MeshTopology};
-use crate::geometry::walls::{plane_contact, AnalyticContact, Cylinder};
+use crate::geometry::mesh_contact::{MeshContact, MeshTopology, sphere_mesh_contacts};
+use crate::geometry::walls::{AnalyticContact, Cylinder, plane_contact};
 use crate::math::Vec3;
 use crate::model::{Model, WallShape};
 
@@ -19,9 +19,16 @@ const WALL_TAG: u128 = 1 << 64;
 
 /// A wall as the backend evaluates it.
 enum WallGeom {
-    Plane { point: Vec3, normal: Vec3 },
+    Plane {
+        point: Vec3,
+        normal: Vec3,
+    },
     Cylinder(Cylinder),
-    Mesh { mesh: Arc<TriMeshData>, topo: MeshTopology, collider: ColliderHandle },
+    Mesh {
+        mesh: Arc<TriMeshData>,
+        topo: MeshTopology,
+        collider: ColliderHandle,
+    },
 }
 
 /// The Rapier-backed world (see the module documentation of `backend::rapier`).
@@ -53,13 +60,24 @@ impl RapierBackend {
     /// fixed body (half-spaces, triangle meshes).
     pub fn new(model: &Model) -> Self {
         let g = &model.grains;
-        let mean_d = if g.is_empty() { 1.0 } else { 2.0 * g.radius.iter().sum::<f64>() / g.len() as f64 };
-        let params = IntegrationParameters { dt: 0.0, length_unit: mean_d, ..Default::default() };
+        let mean_d = if g.is_empty() {
+            1.0
+        } else {
+            2.0 * g.radius.iter().sum::<f64>() / g.len() as f64
+        };
+        let params = IntegrationParameters {
+            dt: 0.0,
+            length_unit: mean_d,
+            ..Default::default()
+        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut grain_bodies = Vec::with_capacity(g.len());
         for i in 0..g.len() {
-            let body = RigidBodyBuilder::dynamic().translation(g.position[i]).can_sleep(false).build();
+            let body = RigidBodyBuilder::dynamic()
+                .translation(g.position[i])
+                .can_sleep(false)
+                .build();
             let h = bodies.insert(body);
             let co = ColliderBuilder::ball(g.radius[i])
                 .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
@@ -73,18 +91,28 @@ impl RapierBackend {
         let mut analytic = Vec::new();
         for (w, wall) in model.walls.iter().enumerate() {
             let tag = WALL_TAG | w as u128;
-            let with_hooks = |b: ColliderBuilder| b.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS).user_data(tag).build();
+            let with_hooks = |b: ColliderBuilder| {
+                b.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
+                    .user_data(tag)
+                    .build()
+            };
             match &wall.shape {
                 WallShape::Plane { point, normal } => {
                     let co = with_hooks(
-                        ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(*normal)).translation(*point),
+                        ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(*normal))
+                            .translation(*point),
                     );
                     colliders.insert_with_parent(co, ground, &mut bodies);
-                    walls.push(WallGeom::Plane { point: *point, normal: *normal });
+                    walls.push(WallGeom::Plane {
+                        point: *point,
+                        normal: *normal,
+                    });
                 }
                 WallShape::Cylinder { .. } => {
                     analytic.push(w);
-                    walls.push(WallGeom::Cylinder(Cylinder::from_shape(&wall.shape).expect("a cylinder")));
+                    walls.push(WallGeom::Cylinder(
+                        Cylinder::from_shape(&wall.shape).expect("a cylinder"),
+                    ));
                 }
                 WallShape::Mesh { mesh, .. } => {
                     // the validated mesh is non-empty with indices in range, so parry accepts it;
@@ -96,7 +124,11 @@ impl RapierBackend {
                     )
                     .expect("validated mesh");
                     let h = colliders.insert_with_parent(with_hooks(builder), ground, &mut bodies);
-                    walls.push(WallGeom::Mesh { mesh: mesh.clone(), topo: MeshTopology::new(mesh), collider: h });
+                    walls.push(WallGeom::Mesh {
+                        mesh: mesh.clone(),
+                        topo: MeshTopology::new(mesh),
+                        collider: h,
+                    });
                 }
             }
         }
@@ -153,7 +185,13 @@ impl RapierBackend {
             let a = self.colliders[pair.collider1].user_data;
             let b = self.colliders[pair.collider2].user_data;
             // grains carry their index; walls WALL_TAG | index. Encode walls as u32::MAX - w.
-            let enc = |u: u128| if u & WALL_TAG != 0 { u32::MAX - (u as u32) } else { u as u32 };
+            let enc = |u: u128| {
+                if u & WALL_TAG != 0 {
+                    u32::MAX - (u as u32)
+                } else {
+                    u as u32
+                }
+            };
             self.pairs.push((enc(a), enc(b)));
         }
     }
@@ -187,7 +225,13 @@ impl Backend for RapierBackend {
                     for c in &self.scratch_analytic {
                         let at = s.x[i] + (s.radius[i] - c.overlap) * c.normal;
                         let wall_velocity = cyl.velocity_at(at);
-                        let wc = WallContact { wall: w, sub: c.feature, normal: c.normal, overlap: c.overlap, wall_velocity };
+                        let wc = WallContact {
+                            wall: w,
+                            sub: c.feature,
+                            normal: c.normal,
+                            overlap: c.overlap,
+                            wall_velocity,
+                        };
                         ia.grain_wall(s, i, &wc);
                     }
                 }
@@ -203,13 +247,25 @@ impl RapierBackend {
         match &self.walls[w] {
             WallGeom::Plane { point, normal } => {
                 if let Some(pc) = plane_contact(c, r, *point, *normal) {
-                    let wc = WallContact { wall: w, sub: 0, normal: pc.normal, overlap: pc.overlap, wall_velocity: Vec3::ZERO };
+                    let wc = WallContact {
+                        wall: w,
+                        sub: 0,
+                        normal: pc.normal,
+                        overlap: pc.overlap,
+                        wall_velocity: Vec3::ZERO,
+                    };
                     ia.grain_wall(s, i, &wc);
                 }
             }
             WallGeom::Cylinder(_) => {}
-            WallGeom::Mesh { mesh, topo, collider } => {
-                let Some(tri) = self.colliders[*collider].shape().as_trimesh() else { return };
+            WallGeom::Mesh {
+                mesh,
+                topo,
+                collider,
+            } => {
+                let Some(tri) = self.colliders[*collider].shape().as_trimesh() else {
+                    return;
+                };
                 let aabb = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
                 self.scratch_tris.clear();
                 self.scratch_tris.extend(tri.bvh().intersect_aabb(&aabb));
@@ -218,7 +274,8 @@ impl RapierBackend {
                 for mc in &self.scratch_mesh {
                     self.scratch_nbrs.clear();
                     for v in mesh.triangles[mc.triangle as usize] {
-                        self.scratch_nbrs.extend_from_slice(topo.vertex_triangles(v));
+                        self.scratch_nbrs
+                            .extend_from_slice(topo.vertex_triangles(v));
                     }
                     let wc = WallContact {
                         wall: w,

@@ -35,6 +35,10 @@ impl LinearSpringDashpot {
     #[inline]
     pub fn force(&self, g: &PairGeometry, k: &Kinematics) -> NormalForce {
         let c = 2.0 * self.zeta * (g.m_eff * self.k).sqrt();
-        NormalForce { elastic: self.k * k.overlap, viscous: c * k.overlap_rate, stiffness: self.k }
+        NormalForce {
+            elastic: self.k * k.overlap,
+            viscous: c * k.overlap_rate,
+            stiffness: self.k,
+        }
     }
 }

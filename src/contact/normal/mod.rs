@@ -67,14 +67,16 @@ impl NormalLaw {
     pub fn max_stiffness(&self, g: &PairGeometry, speed: f64) -> f64 {
         match self {
             NormalLaw::Linear(l) => l.k,
-            NormalLaw::Hertz(Hertz { e_star }) | NormalLaw::HertzMindlin(HertzMindlin { e_star, .. }) => {
+            NormalLaw::Hertz(Hertz { e_star })
+            | NormalLaw::HertzMindlin(HertzMindlin { e_star, .. }) => {
                 let d = hertz::max_overlap(*e_star, g, speed);
                 2.0 * e_star * (g.r_eff * d).sqrt()
             }
             NormalLaw::WaltonBraun(l) => l.k_unload,
             NormalLaw::Generalized(l) => {
                 // δ_max from energy: k δ^{α+1}/(α+1) = m v²/2
-                let d = ((l.alpha + 1.0) * g.m_eff * speed * speed / (2.0 * l.k)).powf(1.0 / (l.alpha + 1.0));
+                let d = ((l.alpha + 1.0) * g.m_eff * speed * speed / (2.0 * l.k))
+                    .powf(1.0 / (l.alpha + 1.0));
                 l.alpha * l.k * d.powf(l.alpha - 1.0)
             }
         }

@@ -37,10 +37,18 @@ impl WaltonBraun {
     pub fn force(&self, k: &Kinematics, s: &mut ContactState) -> NormalForce {
         if k.overlap >= s.delta_max {
             s.delta_max = k.overlap;
-            return NormalForce { elastic: self.k_load * k.overlap, viscous: 0.0, stiffness: self.k_load };
+            return NormalForce {
+                elastic: self.k_load * k.overlap,
+                viscous: 0.0,
+                stiffness: self.k_load,
+            };
         }
         let delta0 = s.delta_max * (1.0 - self.k_load / self.k_unload);
         let f = self.k_unload * (k.overlap - delta0);
-        NormalForce { elastic: f.max(0.0), viscous: 0.0, stiffness: self.k_unload }
+        NormalForce {
+            elastic: f.max(0.0),
+            viscous: 0.0,
+            stiffness: self.k_unload,
+        }
     }
 }

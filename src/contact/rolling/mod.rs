@@ -27,7 +27,14 @@ pub enum RollingLaw {
 impl RollingLaw {
     /// Rolling torque on grain i (N m); `fn_n` the normal force, `kn` the normal stiffness.
     #[inline]
-    pub fn torque(&self, g: &PairGeometry, k: &Kinematics, fn_n: f64, kn: f64, s: &mut ContactState) -> Vec3 {
+    pub fn torque(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        fn_n: f64,
+        kn: f64,
+        s: &mut ContactState,
+    ) -> Vec3 {
         match self {
             RollingLaw::None => Vec3::ZERO,
             RollingLaw::ConstantTorque(l) => l.torque(g, k, fn_n),

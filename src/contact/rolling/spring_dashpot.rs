@@ -5,8 +5,8 @@
 //! Dashpot: M_d = −η_r 2√(I_r k_r) ω_r, switched off while the spring is at its cap (full
 //! mobilisation). N m, rad, rad/s; k_n the current normal stiffness (N/m).
 
-use crate::contact::{ContactState, Kinematics, PairGeometry};
 use crate::contact::tangential::rotate_into_plane;
+use crate::contact::{ContactState, Kinematics, PairGeometry};
 use crate::math::Vec3;
 
 use super::rolling_part;
@@ -23,7 +23,14 @@ pub struct SpringDashpot {
 impl SpringDashpot {
     /// Torque on i; updates the rolling spring in the state.
     #[inline]
-    pub fn torque(&self, g: &PairGeometry, k: &Kinematics, fn_n: f64, kn: f64, s: &mut ContactState) -> Vec3 {
+    pub fn torque(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        fn_n: f64,
+        kn: f64,
+        s: &mut ContactState,
+    ) -> Vec3 {
         let kr = 2.25 * kn * self.mu_r * self.mu_r * g.r_eff * g.r_eff;
         let cap = self.mu_r * g.r_eff * fn_n.abs();
         let mut m = rotate_into_plane(s.m_roll, k.normal) - kr * rolling_part(k.dtheta, k.normal);

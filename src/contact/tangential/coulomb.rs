@@ -35,21 +35,40 @@ impl Coulomb {
             FrictionMode::SlipSpeed { epsilon_m_s } => (epsilon_m_s, false),
             FrictionMode::GrainSpeed { epsilon_m_s } => (epsilon_m_s, true),
         };
-        Coulomb { mu_static, mu_dynamic, epsilon, by_grain_speed }
+        Coulomb {
+            mu_static,
+            mu_dynamic,
+            epsilon,
+            by_grain_speed,
+        }
     }
 
     /// The capped force if `trial` exceeds the friction limit, `None` if it holds.
     /// Updates the sliding flag of the contact.
     #[inline]
-    pub fn cap(&self, trial: Vec3, fn_n: f64, k: &Kinematics, s: &mut ContactState) -> Option<Vec3> {
+    pub fn cap(
+        &self,
+        trial: Vec3,
+        fn_n: f64,
+        k: &Kinematics,
+        s: &mut ContactState,
+    ) -> Option<Vec3> {
         let fn_c = fn_n.max(0.0);
         let mu = if self.by_grain_speed {
-            if k.grain_speed <= self.epsilon { self.mu_static } else { self.mu_dynamic }
+            if k.grain_speed <= self.epsilon {
+                self.mu_static
+            } else {
+                self.mu_dynamic
+            }
         } else {
             if s.sliding && k.v_t.length() <= self.epsilon {
                 s.sliding = false;
             }
-            if s.sliding { self.mu_dynamic } else { self.mu_static }
+            if s.sliding {
+                self.mu_dynamic
+            } else {
+                self.mu_static
+            }
         };
         let limit = mu * fn_c;
         let t2 = trial.length_squared();
@@ -57,7 +76,11 @@ impl Coulomb {
             return None;
         }
         // the limit is exceeded: the contact slides, at the dynamic coefficient
-        let mu_slide = if self.by_grain_speed { mu } else { self.mu_dynamic };
+        let mu_slide = if self.by_grain_speed {
+            mu
+        } else {
+            self.mu_dynamic
+        };
         s.sliding = true;
         let t = t2.sqrt();
         Some(trial * (mu_slide * fn_c / t))

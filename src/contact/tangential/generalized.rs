@@ -22,9 +22,19 @@ pub struct GeneralizedTangential {
 impl GeneralizedTangential {
     /// Tangential force on i with ξ already updated; caps and updates the state.
     #[inline]
-    pub fn force(&self, k: &Kinematics, fn_n: f64, friction: &Coulomb, s: &mut ContactState) -> Vec3 {
+    pub fn force(
+        &self,
+        k: &Kinematics,
+        fn_n: f64,
+        friction: &Coulomb,
+        s: &mut ContactState,
+    ) -> Vec3 {
         let len = s.xi.length();
-        let spring = if len > 0.0 { s.xi * (self.k * len.powf(self.beta - 1.0)) } else { Vec3::ZERO };
+        let spring = if len > 0.0 {
+            s.xi * (self.k * len.powf(self.beta - 1.0))
+        } else {
+            Vec3::ZERO
+        };
         let trial = -spring - self.c * k.v_t;
         match friction.cap(trial, fn_n, k, s) {
             None => trial,

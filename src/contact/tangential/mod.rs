@@ -40,7 +40,11 @@ pub fn rotate_into_plane(xi: Vec3, n: Vec3) -> Vec3 {
     }
     let p = xi - n * n.dot(xi);
     let plen2 = p.length_squared();
-    if plen2 == 0.0 { Vec3::ZERO } else { p * (len2 / plen2).sqrt() }
+    if plen2 == 0.0 {
+        Vec3::ZERO
+    } else {
+        p * (len2 / plen2).sqrt()
+    }
 }
 
 impl TangentialLaw {
@@ -70,7 +74,11 @@ impl TangentialLaw {
                     None => trial,
                     Some(capped) => {
                         // spring consistent with the capped force: −k ξ = F + c v
-                        s.xi = if kt > 0.0 { -(capped + ct * k.v_t) / kt } else { Vec3::ZERO };
+                        s.xi = if kt > 0.0 {
+                            -(capped + ct * k.v_t) / kt
+                        } else {
+                            Vec3::ZERO
+                        };
                         capped
                     }
                 }

@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use crate::backend::Backend;
 use crate::contact::ContactState;
 use crate::dynamics::{
-    GrainForces, GrainState, Interactions, PairForces, StepStats, evaluate_pair, grain_pair,
+    GrainForces, GrainState, Interactions, StepStats, evaluate_pair, grain_pair,
 };
 use crate::math::Vec3;
 use crate::model::Model;
@@ -109,24 +109,27 @@ impl Backend for KernelBackend {
         let stats = self.pool.install(|| {
             list.update(s);
             let st: &GrainState = s;
-            list.entries.par_iter_mut().with_min_len(512).for_each(|e| {
-                let (i, j) = (e.i as usize, e.j as usize);
-                match grain_pair(st, i, j, dt) {
-                    Some(c) => {
-                        let law = laws.get(st.material[i], st.material[j]);
-                        e.out = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
-                        e.active = true;
-                        e.overlap_over_d = c.overlap_over_d;
+            list.entries
+                .par_iter_mut()
+                .zip(list.out.par_iter_mut())
+                .with_min_len(512)
+                .for_each(|(e, out)| {
+                    let (i, j) = (e.i as usize, e.j as usize);
+                    match grain_pair(st, i, j, dt) {
+                        Some(c) => {
+                            let law = laws.get(st.material[i], st.material[j]);
+                            *out = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
+                            e.active = true;
+                            e.overlap_over_d = c.overlap_over_d;
+                        }
+                        None if e.active => {
+                            e.active = false;
+                            e.state = ContactState::default();
+                            e.overlap_over_d = 0.0;
+                        }
+                        None => {}
                     }
-                    None if e.active => {
-                        e.active = false;
-                        e.state = ContactState::default();
-                        e.out = PairForces::default();
-                        e.overlap_over_d = 0.0;
-                    }
-                    None => {}
-                }
-            });
+                });
             if !walls.is_empty() {
                 let pass = WallPass {
                     walls,
@@ -145,8 +148,8 @@ impl Backend for KernelBackend {
                     });
             }
             // each grain sums its own entries, then those where it is second, in order
-            let (entries, own, rev_start, rev) =
-                (&list.entries, &list.own, &list.rev_start, &list.rev);
+            let (entries, outs, own) = (&list.entries, &list.out, &list.own);
+            let (rev_start, rev) = (&list.rev_start, &list.rev);
             let has_walls = !walls.is_empty();
             let grain_stats =
                 s.f.par_iter_mut()
@@ -162,21 +165,22 @@ impl Backend for KernelBackend {
                         } else {
                             (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
                         };
-                        for e in &entries[own[i] as usize..own[i + 1] as usize] {
+                        let (lo, hi) = (own[i] as usize, own[i + 1] as usize);
+                        for (e, o) in entries[lo..hi].iter().zip(&outs[lo..hi]) {
                             if e.active {
                                 st.grain_contacts += 1;
                                 st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
-                                fi += e.out.force_i;
-                                ti += e.out.torque_i;
-                                ji += e.out.impulse_i;
+                                fi += o.force_i;
+                                ti += o.torque_i;
+                                ji += o.impulse_i;
                             }
                         }
                         for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
-                            let e = &entries[k as usize];
+                            let (e, o) = (&entries[k as usize], &outs[k as usize]);
                             if e.active {
-                                fi -= e.out.force_i;
-                                ti += e.out.torque_j;
-                                ji -= e.out.impulse_i;
+                                fi -= o.force_i;
+                                ti += o.torque_j;
+                                ji -= o.impulse_i;
                             }
                         }
                         *f = fi;

@@ -24,8 +24,6 @@ pub struct Entry {
     pub overlap_over_d: f64,
     /// Contact history.
     pub state: ContactState,
-    /// Forces of the last evaluation.
-    pub out: PairForces,
 }
 
 /// The neighbour list.
@@ -33,6 +31,9 @@ pub struct Entry {
 pub struct NeighbourList {
     /// Entries sorted by (i, j).
     pub entries: Vec<Entry>,
+    /// Forces of each entry at the last evaluation (valid where the entry is active);
+    /// apart from the entries so that the pass over all listed pairs streams less memory.
+    pub out: Vec<PairForces>,
     /// `own[i]..own[i+1]`: the entries whose first grain is i.
     pub own: Vec<u32>,
     /// `rev_start[j]..rev_start[j+1]` index `rev`: the entries whose second grain is j,
@@ -132,6 +133,7 @@ impl NeighbourList {
             rev[fill[e.j as usize] as usize] = k as u32;
             fill[e.j as usize] += 1;
         }
+        self.out = vec![PairForces::default(); entries.len()];
         self.entries = entries;
         self.own = own;
         self.rev_start = rev_start;

@@ -5,10 +5,12 @@
 //! ([`dynamics`]) are shared by every backend.
 
 pub mod backend;
+pub mod bench;
 pub mod compare;
 pub mod contact;
 pub mod dynamics;
 pub mod experiments;
+pub mod export;
 pub mod geometry;
 pub mod math;
 pub mod measure;

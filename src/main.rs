@@ -86,6 +86,15 @@ enum Command {
         /// Worker threads for the kernel backend [default: all cores].
         #[arg(long)]
         threads: Option<usize>,
+        /// Export the scenario to LIGGGHTS, run it (`liggghts` must be on PATH) and compare
+        /// --backend against its dumps.
+        #[arg(long, conflicts_with = "against")]
+        liggghts: bool,
+    },
+    /// Write an equivalent input for another DEM code.
+    Export {
+        #[command(subcommand)]
+        to: ExportCommand,
     },
     /// Check a scenario without running it.
     Check {
@@ -102,7 +111,48 @@ enum Command {
 }
 
 #[derive(Subcommand)]
+enum ExportCommand {
+    /// LIGGGHTS 3.8 input (in.mixdem, grains.data, meshes as ascii STL) for the subset it
+    /// can express: Hertz/Hertz–Mindlin, axis-aligned planes, z cylinders, meshes.
+    Liggghts {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Simulated time (s), replacing the scenario's run.duration_s.
+        #[arg(long)]
+        duration: Option<f64>,
+    },
+}
+
+#[derive(Subcommand)]
 enum BenchCommand {
+    /// The settled-bed case of ../shared/bench/liggghts/in.bed on each backend (and
+    /// LIGGGHTS when installed): prints one line per run and writes speed.csv.
+    Speed {
+        /// Kernel thread counts to time [default: 1 and 2].
+        #[arg(long, value_delimiter = ',')]
+        threads: Option<Vec<usize>>,
+        /// Output folder.
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+        /// The LIGGGHTS input of the bed case.
+        #[arg(long, default_value = "../shared/bench/liggghts/in.bed")]
+        in_bed: PathBuf,
+        /// Settling steps before timing (in.bed: 4000).
+        #[arg(long, default_value_t = 4000)]
+        settle: u64,
+        /// Timed steps (in.bed: 4000).
+        #[arg(long, default_value_t = 4000)]
+        timed: u64,
+        /// Rapier steps timed on the settled bed (0: leave Rapier out).
+        #[arg(long, default_value_t = 200)]
+        rapier_steps: u64,
+        /// Do not run LIGGGHTS.
+        #[arg(long)]
+        no_liggghts: bool,
+    },
     /// Sweep the accuracy knobs (dt, skin) over the reference cases on both backends and
     /// write accuracy.csv and accuracy.png.
     Accuracy {
@@ -142,6 +192,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
             against,
             backend,
             threads,
+            liggghts,
         } => {
             let model = match scenario::load_path(&path) {
                 Ok(m) => m,
@@ -150,15 +201,22 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     return Ok(ExitCode::from(2));
                 }
             };
-            let tol = compare::Tolerances::default();
+            let tol = if liggghts || against.is_some() {
+                compare::Tolerances::against_external()
+            } else {
+                compare::Tolerances::default()
+            };
+            let out_dir =
+                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
+            let against = if liggghts {
+                Some(run_liggghts(&model, duration, &out_dir.join("liggghts"))?)
+            } else {
+                against
+            };
             let result = match &against {
                 None => compare::compare_backends(&model, duration, tol, threads),
                 Some(dir) => {
-                    let files = compare::external::frame_files(dir)?;
-                    let frames = files
-                        .iter()
-                        .map(|f| compare::external::read_csv_frame(f))
-                        .collect::<Result<Vec<_>, _>>()?;
+                    let frames = compare::external::load_frames(dir)?;
                     compare::compare_external(
                         &model,
                         duration,
@@ -176,8 +234,6 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     return Ok(ExitCode::from(2));
                 }
             };
-            let out_dir =
-                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
             compare::write_report(&report, &out_dir).context("writing the comparison")?;
             compare::write_png(&report, &out_dir).context("writing compare.png")?;
             println!(
@@ -191,6 +247,76 @@ fn real_main() -> anyhow::Result<ExitCode> {
             } else {
                 ExitCode::from(4)
             })
+        }
+        Command::Export {
+            to:
+                ExportCommand::Liggghts {
+                    scenario: path,
+                    out,
+                    duration,
+                },
+        } => {
+            let model = match scenario::load_path(&path) {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            match export_liggghts(&model, duration, &out) {
+                Ok(report) => {
+                    for n in &report.notes {
+                        eprintln!("note: {n}");
+                    }
+                    println!(
+                        "wrote {} (run it from {} with: liggghts -in in.mixdem)",
+                        report.input.display(),
+                        out.display()
+                    );
+                    Ok(ExitCode::SUCCESS)
+                }
+                Err(e) => {
+                    eprintln!("error: {}: {e:#}", path.display());
+                    Ok(ExitCode::from(2))
+                }
+            }
+        }
+        Command::Bench {
+            which:
+                BenchCommand::Speed {
+                    threads,
+                    out,
+                    in_bed,
+                    settle,
+                    timed,
+                    rapier_steps,
+                    no_liggghts,
+                },
+        } => {
+            let plan = mixdem::bench::SpeedPlan {
+                in_bed: (!no_liggghts).then_some(in_bed),
+                kernel_threads: threads.unwrap_or_else(|| vec![1, 2]),
+                settle_steps: settle,
+                timed_steps: timed,
+                rapier_settle_steps: settle,
+                rapier_steps,
+            };
+            let rows = mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}"))
+                .map_err(anyhow::Error::msg)?;
+            for r in &rows {
+                println!(
+                    "backend={} threads={} us_per_particle_step={:.4} ratio_vs_liggghts={}",
+                    r.backend,
+                    r.threads.map_or("all".to_string(), |t| t.to_string()),
+                    r.us_per_particle_step,
+                    r.ratio_vs_liggghts
+                        .map_or("n/a".to_string(), |x| format!("{x:.3}"))
+                );
+            }
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            mixdem::bench::write_speed_csv(&rows, &out.join("speed.csv"))?;
+            println!("wrote {}", out.join("speed.csv").display());
+            Ok(ExitCode::SUCCESS)
         }
         Command::Bench {
             which: BenchCommand::Accuracy { out, quick },
@@ -312,4 +438,44 @@ fn real_main() -> anyhow::Result<ExitCode> {
             }
         }
     }
+}
+
+/// Export `model` for LIGGGHTS into `dir` with the dt, steps and dump interval of its run.
+fn export_liggghts(
+    model: &mixdem::model::Model,
+    duration: Option<f64>,
+    dir: &std::path::Path,
+) -> anyhow::Result<mixdem::export::ExportReport> {
+    let laws = mixdem::contact::PairTable::new(model);
+    let dt = run::timestep::choose(model, &laws, false)?.dt_s;
+    let total = model.control.settle_s + duration.unwrap_or(model.control.duration_s);
+    let steps = (total / dt).ceil() as u64;
+    let every = ((model.control.output_interval_s / dt).round() as u64).max(1);
+    Ok(mixdem::export::export_liggghts(
+        model, dt, steps, every, dir,
+    )?)
+}
+
+/// Export, run LIGGGHTS in `dir`, and return the folder of its dumps.
+fn run_liggghts(
+    model: &mixdem::model::Model,
+    duration: Option<f64>,
+    dir: &std::path::Path,
+) -> anyhow::Result<PathBuf> {
+    let report = export_liggghts(model, duration, dir)?;
+    eprintln!("running LIGGGHTS in {} ...", dir.display());
+    let log = std::fs::File::create(dir.join("log.txt"))?;
+    let status = std::process::Command::new("stdbuf")
+        .args(["-oL", "liggghts", "-in", "in.mixdem"])
+        .current_dir(dir)
+        .stdout(log.try_clone()?)
+        .stderr(log)
+        .status()
+        .context("starting liggghts (install it with: apt-get install -y liggghts)")?;
+    anyhow::ensure!(
+        status.success(),
+        "liggghts failed ({status}); see {}",
+        dir.join("log.txt").display()
+    );
+    Ok(report.dump_dir)
 }

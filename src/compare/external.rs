@@ -125,3 +125,36 @@ pub fn read_csv_frame(path: &Path) -> Result<Frame, ExternalError> {
         x: rows.iter().map(|r| r.2).collect(),
     })
 }
+
+/// All frames of an external output folder, in time order: LIGGGHTS `dump*.txt` files
+/// (`dump custom` with id, radius, x y z; ordered by their time step) or mixdem particle
+/// CSVs (ordered by name).
+pub fn load_frames(dir: &Path) -> Result<Vec<Frame>, ExternalError> {
+    let files = frame_files(dir)?;
+    let is_dump = |p: &PathBuf| {
+        p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("dump"))
+    };
+    if files.iter().any(is_dump) {
+        let mut frames = Vec::new();
+        for f in files.iter().filter(|p| is_dump(p)) {
+            let d = crate::export::read_liggghts_dump(f).map_err(|e| ExternalError::Format {
+                path: f.clone(),
+                line: 0,
+                problem: e.to_string(),
+            })?;
+            let x = d.x.iter().map(|p| Vec3::from_array(*p)).collect();
+            frames.push((
+                d.step,
+                Frame {
+                    ids: d.ids,
+                    radius: d.radius,
+                    x,
+                },
+            ));
+        }
+        frames.sort_by_key(|f| f.0);
+        return Ok(frames.into_iter().map(|f| f.1).collect());
+    }
+    files.iter().map(|f| read_csv_frame(f)).collect()
+}

@@ -34,6 +34,19 @@ pub struct Tolerances {
     pub coordination_rel: f64,
 }
 
+impl Tolerances {
+    /// Against another code (`--against`, `--liggghts`): packing within 3%, coordination
+    /// within 2%. The packing tolerance is wider than between mixdem's own backends because
+    /// the codes differ in more than contact detection: LIGGGHTS's damping from e, its
+    /// wall primitives and its neighbour handling; a single μ where mixdem has μ_s and μ_d.
+    pub fn against_external() -> Self {
+        Tolerances {
+            packing_rel: 0.03,
+            ..Tolerances::default()
+        }
+    }
+}
+
 impl Default for Tolerances {
     /// 100 steps within 1e-6 d (round-off only); packing and coordination within 2%
     /// (the statistical spread between two chaotic realisations of a settled bed of a few

@@ -1,0 +1,11 @@
+//! Benchmarks: the settled-bed speed comparison with LIGGGHTS ([`speed`]).
+//!
+//! How to run them and how the figures are measured is in `compare/liggghts/README.md`.
+
+mod liggghts_bed;
+pub mod speed;
+
+pub use speed::{
+    BenchRun, SpeedPlan, SpeedRow, bed_model, measure_speed, run_bed, run_liggghts_bed,
+    write_speed_csv,
+};

@@ -1,0 +1,360 @@
+//! The settled-bed speed benchmark: LIGGGHTS's `in.bed` rebuilt as a mixdem [`Model`], timed
+//! on either backend, LIGGGHTS itself timed on `in.bed`, and the figures written as CSV.
+//!
+//! Cost is wall-clock time per particle-step (µs). Memory is the peak resident set size
+//! (`VmHWM` of `/proc/self/status`) per grain. VmHWM is process-wide: before each run it is
+//! reset to the current RSS by writing `5` to `/proc/self/clear_refs` (Linux ≥ 4.0), so the
+//! figure is the peak during that run plus what the process already held (binary, test
+//! harness, an earlier run's freed-but-kept heap). For a clean figure time one configuration
+//! per process, e.g. one `cargo test` filter per backend.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use super::liggghts_bed::{
+    LiggghtsBed, LoopTime, liggghts_on_path, parse_loop_times, run_liggghts_bed,
+    run_liggghts_bed_detailed,
+};
+
+use crate::math::Vec3;
+use crate::model::*;
+use crate::run::driver::make_backend;
+use crate::run::{BackendKind, Simulation};
+
+/// Time step of `in.bed` (s), fixed.
+pub const BED_DT_S: f64 = 5e-5;
+/// Grains `in.bed` creates (19 × 19 × 39 lattice points).
+pub const BED_GRAINS: usize = 14_079;
+/// Lattice spacing of `in.bed` (`lattice sc 0.0101`, m).
+pub const BED_SPACING_M: f64 = 0.0101;
+
+/// `in.bed` in mixdem terms: grains d = 10 mm at the simple-cubic lattice points
+/// `i · 0.0101 m` inside the block 0.006..0.194 × 0.006..0.194 × 0.006..0.394 (LIGGGHTS
+/// `create_atoms` fills the points inside the region, x fastest), at rest; ρ = 2500,
+/// E = 2.16e6, ν = 0.3, e = 0.5, μ_s = μ_d = 0.5; Hertz–Mindlin with Mindlin tangential,
+/// no clamp of attractive force (LIGGGHTS's default `limitForce off`); gravity 9.81 −z;
+/// planes z = 0, x = 0, x = 0.2, y = 0, y = 0.2 of the grains' own material (LIGGGHTS uses
+/// type 1 for the walls too); dt = 5e-5 s fixed, 0.2 s settling + 0.2 s run (the two
+/// `run 4000`).
+pub fn bed_model() -> Model {
+    let a = BED_SPACING_M;
+    let points = |lo: f64, hi: f64| {
+        (0..=100)
+            .map(move |i| i as f64 * a)
+            .filter(move |x| (lo..=hi).contains(x))
+    };
+    let mut grains = GrainSet::default();
+    for z in points(0.006, 0.394) {
+        for y in points(0.006, 0.194) {
+            for x in points(0.006, 0.194) {
+                grains.push(0.005, 0, 0, Vec3::new(x, y, z), Vec3::ZERO);
+            }
+        }
+    }
+    let m = Material {
+        name: "bed".into(),
+        young_pa: 2.16e6,
+        poisson: 0.3,
+        density_kg_m3: 2500.0,
+        restitution: 0.5,
+        mu_static: 0.5,
+        mu_dynamic: 0.5,
+        mu_rolling: 0.0,
+    };
+    let pair = PairCoefficients {
+        restitution: 0.5,
+        mu_static: 0.5,
+        mu_dynamic: 0.5,
+        mu_rolling: 0.0,
+    };
+    let plane = |name: &str, point: Vec3, normal: Vec3| Wall {
+        name: name.into(),
+        material: 0,
+        shape: WallShape::Plane { point, normal },
+    };
+    let walls = vec![
+        plane("zw", Vec3::ZERO, Vec3::Z),
+        plane("xw1", Vec3::ZERO, Vec3::X),
+        plane("xw2", Vec3::new(0.2, 0.0, 0.0), -Vec3::X),
+        plane("yw1", Vec3::ZERO, Vec3::Y),
+        plane("yw2", Vec3::new(0.0, 0.2, 0.0), -Vec3::Y),
+    ];
+    Model {
+        name: "bed".into(),
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        materials: vec![m],
+        pairs: vec![pair],
+        laws: ContactLaws {
+            normal: NormalLawKind::HertzMindlin,
+            tangential: TangentialLawKind::Mindlin,
+            friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
+            rolling: RollingLawKind::None,
+            clamp_attractive: false,
+        },
+        species: vec![Species { name: "bed".into() }],
+        grains,
+        walls,
+        control: RunControl {
+            duration_s: 4000.0 * BED_DT_S,
+            settle_s: 4000.0 * BED_DT_S,
+            dt: TimeStepChoice::Fixed { dt_s: BED_DT_S },
+            expected_speed_m_s: 1.0,
+            output_interval_s: 2000.0 * BED_DT_S,
+            write_particles: false,
+            seed: 1,
+        },
+    }
+}
+
+/// `model` with its grains moved to where the kernel (all cores) has them after
+/// `settle_steps` steps of [`BED_DT_S`] (velocities and spins too; contact histories are
+/// not kept): a settled bed to time a slow backend on without settling it there.
+pub fn settled(model: &Model, settle_steps: u64) -> Model {
+    let mut sim = Simulation::new(
+        model,
+        make_backend(BackendKind::Kernel, model, None),
+        BED_DT_S,
+    );
+    for _ in 0..settle_steps {
+        sim.step();
+    }
+    let mut m = model.clone();
+    m.grains.position.clone_from(&sim.state.x);
+    m.grains.velocity.clone_from(&sim.state.v);
+    m.grains.angular_velocity.clone_from(&sim.state.w);
+    m
+}
+
+/// One timed run of a backend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchRun {
+    /// Backend timed.
+    pub backend: BackendKind,
+    /// Worker threads asked for (None: all cores; the Rapier backend ignores it).
+    pub threads: Option<usize>,
+    /// Wall-clock µs per particle-step over the timed steps.
+    pub us_per_particle_step: f64,
+    /// Wall-clock seconds of the timed steps.
+    pub wall_s: f64,
+    /// Peak RSS (bytes) during setup, settling and timing, over the grain count; None where
+    /// `/proc/self/status` is unreadable. See the module notes on what it includes.
+    pub peak_rss_bytes_per_grain: Option<f64>,
+}
+
+/// Time [`bed_model`] on `backend`: set up, run `settle_steps`, then time `timed_steps`
+/// with [`Instant`].
+pub fn run_bed(
+    backend: BackendKind,
+    threads: Option<usize>,
+    settle_steps: u64,
+    timed_steps: u64,
+) -> BenchRun {
+    time_model(&bed_model(), backend, threads, settle_steps, timed_steps)
+}
+
+/// Time any model as [`run_bed`] does, at [`BED_DT_S`].
+pub fn time_model(
+    model: &Model,
+    backend: BackendKind,
+    threads: Option<usize>,
+    settle_steps: u64,
+    timed_steps: u64,
+) -> BenchRun {
+    reset_peak_rss();
+    let mut sim = Simulation::new(model, make_backend(backend, model, threads), BED_DT_S);
+    for _ in 0..settle_steps {
+        sim.step();
+    }
+    let start = Instant::now();
+    for _ in 0..timed_steps {
+        sim.step();
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let n = model.grains.len().max(1) as f64;
+    BenchRun {
+        backend,
+        threads,
+        us_per_particle_step: wall_s / (timed_steps.max(1) as f64 * n) * 1e6,
+        wall_s,
+        peak_rss_bytes_per_grain: peak_rss_bytes(std::process::id()).map(|b| b as f64 / n),
+    }
+}
+
+/// Reset this process's peak RSS to its current RSS (`5` → `/proc/self/clear_refs`);
+/// false where the kernel refuses it (the peak then runs from the process start).
+pub fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// Peak RSS (`VmHWM`, bytes) of process `pid`, from `/proc/<pid>/status`.
+pub fn peak_rss_bytes(pid: u32) -> Option<u64> {
+    let s = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// One row of `speed.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedRow {
+    /// `kernel`, `rapier` or `liggghts`.
+    pub backend: String,
+    /// Threads (LIGGGHTS: MPI processes); None written as empty (all cores).
+    pub threads: Option<usize>,
+    /// µs per particle-step.
+    pub us_per_particle_step: f64,
+    /// This row's cost over LIGGGHTS's (> 1: slower than LIGGGHTS); None if not measured.
+    pub ratio_vs_liggghts: Option<f64>,
+    /// Peak RSS bytes per grain, if known.
+    pub peak_bytes_per_grain: Option<f64>,
+}
+
+impl SpeedRow {
+    /// The row of a mixdem run, with its ratio to LIGGGHTS's cost `liggghts_us` if known.
+    pub fn from_run(r: &BenchRun, liggghts_us: Option<f64>) -> Self {
+        let backend = match r.backend {
+            BackendKind::Kernel => "kernel",
+            BackendKind::Rapier => "rapier",
+        };
+        SpeedRow {
+            backend: backend.into(),
+            threads: r.threads,
+            us_per_particle_step: r.us_per_particle_step,
+            ratio_vs_liggghts: liggghts_us.map(|l| r.us_per_particle_step / l),
+            peak_bytes_per_grain: r.peak_rss_bytes_per_grain,
+        }
+    }
+
+    /// The row of a LIGGGHTS run (ratio 1).
+    pub fn from_liggghts(b: &LiggghtsBed) -> Self {
+        SpeedRow {
+            backend: "liggghts".into(),
+            threads: Some(b.timed.procs as usize),
+            us_per_particle_step: b.us_per_particle_step,
+            ratio_vs_liggghts: Some(1.0),
+            peak_bytes_per_grain: b
+                .peak_rss_bytes
+                .map(|p| p as f64 / b.timed.atoms.max(1) as f64),
+        }
+    }
+}
+
+/// Why `speed.csv` could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {path:?}: {source}; check that its folder can be created and written")]
+pub struct SpeedCsvError {
+    /// The file or folder.
+    pub path: PathBuf,
+    /// The operating system's error.
+    pub source: std::io::Error,
+}
+
+/// Write `rows` to `path` (its folder created), usually `bench/speed.csv`, with columns
+/// `backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain`; unknown
+/// values are empty.
+pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvError> {
+    let err = |p: &Path, source| SpeedCsvError {
+        path: p.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| err(dir, e))?;
+    }
+    let opt = |v: Option<f64>, digits: usize| v.map_or(String::new(), |v| format!("{v:.digits$}"));
+    let mut s = String::from(
+        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{:.4},{},{}\n",
+            r.backend,
+            r.threads.map_or(String::new(), |t| t.to_string()),
+            r.us_per_particle_step,
+            opt(r.ratio_vs_liggghts, 3),
+            opt(r.peak_bytes_per_grain, 0)
+        ));
+    }
+    std::fs::write(path, s).map_err(|e| err(path, e))
+}
+
+/// What [`measure_speed`] runs: the `mixdem bench speed` plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedPlan {
+    /// `in.bed` for the LIGGGHTS row; None (or no liggghts on PATH) leaves it out.
+    pub in_bed: Option<PathBuf>,
+    /// Kernel thread counts to time, one row each.
+    pub kernel_threads: Vec<usize>,
+    /// Kernel steps to settle before timing (in.bed: 4000).
+    pub settle_steps: u64,
+    /// Kernel steps timed (in.bed: 4000).
+    pub timed_steps: u64,
+    /// Kernel steps that settle the bed for the Rapier sample.
+    pub rapier_settle_steps: u64,
+    /// Rapier steps timed on the settled bed; 0 leaves Rapier out.
+    pub rapier_steps: u64,
+}
+
+impl Default for SpeedPlan {
+    /// LIGGGHTS from `../shared/bench/liggghts/in.bed`, kernel 1 and 2 threads on 200 + 400
+    /// steps, 100 Rapier steps on a bed settled by 4000 kernel steps.
+    fn default() -> Self {
+        SpeedPlan {
+            in_bed: Some(PathBuf::from("../shared/bench/liggghts/in.bed")),
+            kernel_threads: vec![1, 2],
+            settle_steps: 200,
+            timed_steps: 400,
+            rapier_settle_steps: 4000,
+            rapier_steps: 100,
+        }
+    }
+}
+
+/// Run `plan` back to back (LIGGGHTS first, then the kernel rows, then Rapier) and return
+/// the `speed.csv` rows, ratios against this run's LIGGGHTS figure. `log` gets one line
+/// per run and a note for each row left out. Errs only when LIGGGHTS ran and failed.
+pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<SpeedRow>, String> {
+    let lig = match &plan.in_bed {
+        None => None,
+        Some(p) if !p.is_file() => {
+            log(&format!("note: {p:?} not found; no LIGGGHTS row"));
+            None
+        }
+        Some(p) => match run_liggghts_bed_detailed(p) {
+            None => {
+                log("note: liggghts is not on PATH (apt-get install -y liggghts); no LIGGGHTS row");
+                None
+            }
+            Some(r) => Some(r.map_err(|e| format!("LIGGGHTS bed failed: {e}"))?),
+        },
+    };
+    if let Some(b) = &lig {
+        log(&format!(
+            "liggghts: {:?} -> {:.4} us/particle-step, peak {:?} B",
+            b.timed, b.us_per_particle_step, b.peak_rss_bytes
+        ));
+    }
+    let lig_us = lig.as_ref().map(|b| b.us_per_particle_step);
+    let mut rows: Vec<SpeedRow> = lig.iter().map(SpeedRow::from_liggghts).collect();
+    let (settle, timed) = (plan.settle_steps, plan.timed_steps);
+    for &threads in &plan.kernel_threads {
+        let r = run_bed(BackendKind::Kernel, Some(threads), settle, timed);
+        log(&format!(
+            "kernel {threads} thread(s), {settle} + {timed} steps: {r:?}"
+        ));
+        rows.push(SpeedRow::from_run(&r, lig_us));
+    }
+    if plan.rapier_steps > 0 {
+        let bed = settled(&bed_model(), plan.rapier_settle_steps);
+        let r = time_model(&bed, BackendKind::Rapier, None, 0, plan.rapier_steps);
+        log(&format!(
+            "rapier, {} steps on the bed settled by {} kernel steps: {r:?}",
+            plan.rapier_steps, plan.rapier_settle_steps
+        ));
+        rows.push(SpeedRow::from_run(&r, lig_us));
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+#[path = "speed_tests.rs"]
+mod tests;

@@ -1,0 +1,367 @@
+//! Tests of the LIGGGHTS export on small models built in code (the runs of LIGGGHTS itself
+//! are in `tests_liggghts.rs`).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::*;
+use crate::geometry::mesh::TriMeshData;
+use crate::math::Vec3;
+use crate::model::*;
+
+fn material(name: &str, young: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
+    let (poisson, density_kg_m3, mu_rolling) = (0.3, 2500.0, 0.0);
+    Material {
+        name: name.into(),
+        young_pa: young,
+        poisson,
+        density_kg_m3,
+        restitution: e,
+        mu_static: mu_s,
+        mu_dynamic: mu_d,
+        mu_rolling,
+    }
+}
+
+fn plane(name: &str, point: Vec3, normal: Vec3, material: u16) -> Wall {
+    Wall {
+        name: name.into(),
+        material,
+        shape: WallShape::Plane { point, normal },
+    }
+}
+
+/// A model of `n × n × layers` grains of diameter `d` (spacing 1.2 d) above a floor in an
+/// open box of side `n · 1.2 d`; grain material 0, walls material 1.
+pub(super) fn box_model(n: usize, layers: usize, d: f64) -> Model {
+    let mut grains = GrainSet::default();
+    let s = 1.2 * d;
+    for k in 0..layers {
+        for j in 0..n {
+            for i in 0..n {
+                let p = Vec3::new(
+                    (i as f64 + 0.5) * s,
+                    (j as f64 + 0.5) * s,
+                    (k as f64 + 0.5) * s + d,
+                );
+                let v = Vec3::new(0.01 * ((i + 2 * j + 3 * k) % 5) as f64 - 0.02, 0.0, 0.0);
+                grains.push(0.5 * d, 0, 0, p, v);
+            }
+        }
+    }
+    let side = n as f64 * s;
+    let walls = vec![
+        plane("floor", Vec3::ZERO, Vec3::Z, 1),
+        plane("x0", Vec3::ZERO, Vec3::X, 1),
+        plane("x1", Vec3::new(side, 0.0, 0.0), -Vec3::X, 1),
+        plane("y0", Vec3::ZERO, Vec3::Y, 1),
+        plane("y1", Vec3::new(0.0, side, 0.0), -Vec3::Y, 1),
+    ];
+    let materials = vec![
+        material("glass", 4e6, 0.6, 0.4, 0.3),
+        material("steel", 2e11, 0.8, 0.3, 0.3),
+    ];
+    let mut pairs = Vec::new();
+    for a in &materials {
+        for b in &materials {
+            pairs.push(PairCoefficients {
+                restitution: a.restitution.min(b.restitution),
+                mu_static: 0.5 * (a.mu_static + b.mu_static),
+                mu_dynamic: 0.5 * (a.mu_dynamic + b.mu_dynamic),
+                mu_rolling: 0.0,
+            });
+        }
+    }
+    let laws = ContactLaws {
+        normal: NormalLawKind::HertzMindlin,
+        tangential: TangentialLawKind::Mindlin,
+        friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
+        rolling: RollingLawKind::None,
+        clamp_attractive: true,
+    };
+    let control = RunControl {
+        duration_s: 0.1,
+        settle_s: 0.0,
+        dt: TimeStepChoice::Auto { safety: 0.2 },
+        expected_speed_m_s: 1.0,
+        output_interval_s: 0.01,
+        write_particles: false,
+        seed: 1,
+    };
+    let species = vec![Species {
+        name: "default".into(),
+    }];
+    Model {
+        name: "box".into(),
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        materials,
+        pairs,
+        laws,
+        species,
+        grains,
+        walls,
+        control,
+    }
+}
+
+/// A fresh, empty folder under the system temp dir.
+pub(super) fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mixdem_export_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{p:?}: {e}"))
+}
+
+#[test]
+fn export_writes_input_data_and_dump_folder() {
+    let m = box_model(3, 2, 0.01);
+    let dir = scratch("box");
+    let r = export_liggghts(&m, 1e-5, 100, 10, &dir).unwrap();
+    assert_eq!((r.atoms, r.atom_types, r.pairs.len()), (18, 2, 3));
+    assert!(r.dump_dir.is_dir() && r.meshes.is_empty());
+    let input = read(&r.input);
+    for want in [
+        "units si\nsoft_particles yes\nhard_particles yes\nread_data grains.data\n",
+        "atom_style granular",
+        "boundary f f f",
+        "newton off",
+        "communicate single vel yes",
+        "neighbor 2e-3 bin\nneigh_modify delay 0\n",
+        "fix m1 all property/global youngsModulus peratomtype 4e6 2e11\n",
+        "fix m2 all property/global poissonsRatio peratomtype 3e-1 3e-1\n",
+        "coefficientFriction peratomtypepair 2 4e-1 3.5e-1 3.5e-1 3e-1\n",
+        "pair_style gran model hertz tangential history limitForce on\n",
+        "timestep 1e-5\n",
+        "fix gravi all gravity 9.81e0 vector 0e0 0e0 -1e0\n",
+        "fix wall0 all wall/gran model hertz tangential history primitive type 2 zplane 0e0 limitForce on\n",
+        "primitive type 2 xplane 3.6000000000000004e-2 limitForce on\n",
+        "fix integr all nve/sphere",
+        "thermo_style custom step atoms ke c_rke",
+        "dump dmp all custom 10 dump/dump.*.txt id type radius x y z vx vy vz omegax omegay omegaz\n",
+        "dump_modify dmp format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\nrun 100\n",
+    ] {
+        assert!(input.contains(want), "missing {want:?} in\n{input}");
+    }
+    assert!(!input.contains("coefficientRollingFriction"));
+    // e' maps back onto ζ, and the clamp makes mixdem's ζ larger than the closed form of e
+    for p in &r.pairs {
+        let closed = -p.restitution.ln()
+            / (p.restitution.ln().powi(2) + std::f64::consts::PI.powi(2)).sqrt();
+        assert!(
+            p.zeta > closed && p.exported_restitution < p.restitution,
+            "{p:?}"
+        );
+    }
+    let data = read(&r.data);
+    assert!(data.contains("18 atoms\n2 atom types\n"), "{data}");
+    assert!(
+        data.contains("\nAtoms\n\n1 1 1e-2 2.5e3 6e-3 6e-3 1.6e-2\n"),
+        "{data}"
+    );
+    assert_eq!(
+        data.lines()
+            .filter(|l| l.split_whitespace().count() == 7)
+            .count(),
+        36
+    );
+    // the box holds every grain and wall with margin
+    for k in 0..3 {
+        assert!(
+            r.box_lo[k] < -0.004 + 1e-12 && r.box_hi[k] > 0.036,
+            "{:?} {:?}",
+            r.box_lo,
+            r.box_hi
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cylinders_and_meshes() {
+    let mut m = box_model(2, 1, 0.01);
+    m.walls = vec![
+        Wall {
+            name: "silo".into(),
+            material: 1,
+            shape: WallShape::Cylinder {
+                base: Vec3::new(0.012, 0.012, 0.0),
+                axis: Vec3::Z,
+                radius_m: 0.05,
+                height_m: 0.2,
+                bottom: true,
+                orifice_radius_m: 0.01,
+                angular_velocity_rad_s: 0.0,
+            },
+        },
+        Wall {
+            name: "tube".into(),
+            material: 1,
+            shape: WallShape::Cylinder {
+                base: Vec3::ZERO,
+                axis: Vec3::Z,
+                radius_m: 0.1,
+                height_m: 0.3,
+                bottom: true,
+                orifice_radius_m: 0.0,
+                angular_velocity_rad_s: 0.0,
+            },
+        },
+        Wall {
+            name: "drum".into(),
+            material: 1,
+            shape: WallShape::Cylinder {
+                base: Vec3::new(0.0, 0.0, -0.1),
+                axis: Vec3::Z,
+                radius_m: 0.2,
+                height_m: 0.05,
+                bottom: true,
+                orifice_radius_m: 0.0,
+                angular_velocity_rad_s: -2.0,
+            },
+        },
+        Wall {
+            name: "tri".into(),
+            material: 0,
+            shape: WallShape::Mesh {
+                mesh: Arc::new(TriMeshData {
+                    vertices: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+                    triangles: vec![[0, 1, 2]],
+                }),
+                source: "code".into(),
+            },
+        },
+    ];
+    m.laws.rolling = RollingLawKind::ConstantTorque;
+    m.pairs[0].mu_rolling = 0.1;
+    let dir = scratch("cyl");
+    let r = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap();
+    assert_eq!(
+        r.meshes,
+        (0..3)
+            .map(|n| dir.join(format!("mesh_{n}.stl")))
+            .collect::<Vec<_>>()
+    );
+    let input = read(&r.input);
+    let (gran, set) = (
+        "model hertz tangential history rolling_friction cdt",
+        " limitForce on",
+    );
+    for want in [
+        "fix mesh0 all mesh/surface file mesh_0.stl type 2\n".to_string(),
+        "fix mesh1 all mesh/surface file mesh_1.stl type 2\n".into(),
+        "fix mesh2 all mesh/surface file mesh_2.stl type 1\n".into(),
+        format!(
+            "fix meshwalls all wall/gran {gran} mesh n_meshes 3 meshes mesh0 mesh1 mesh2{set}\n\
+             fix move1 all move/mesh mesh mesh1 rotate origin 0e0 0e0 -1e-1 axis 0 0 -1 period {:e}\n",
+            std::f64::consts::PI
+        ),
+        format!("fix wall1 all wall/gran {gran} primitive type 2 zcylinder 1e-1 0e0 0e0{set}\n"),
+        format!("fix wall1b all wall/gran {gran} primitive type 2 zplane 0e0{set}\n"),
+        "coefficientRollingFriction peratomtypepair 2 1e-1 0e0 0e0 0e0\n".into(),
+    ] {
+        assert!(input.contains(&want), "missing {want:?} in\n{input}");
+    }
+    let stl = read(&dir.join("mesh_0.stl"));
+    assert!(stl.starts_with("solid silo\n") && stl.contains("facet normal"));
+    // the box reaches the cylinder's and the mesh's extents
+    assert!(
+        r.box_hi[0] > 1.0 && r.box_hi[2] > 0.3 && r.box_lo[0] < -0.1,
+        "{:?} {:?}",
+        r.box_lo,
+        r.box_hi
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unsupported_models_are_refused_with_the_reason() {
+    let dir = scratch("refused");
+    let base = box_model(2, 1, 0.01);
+    let mut m = base.clone();
+    m.walls
+        .push(plane("ramp", Vec3::ZERO, Vec3::new(0.0, 1.0, 1.0), 1));
+    let e = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap_err();
+    assert!(
+        matches!(&e, ExportError::Wall { wall, index: 5, .. } if wall == "ramp"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("axis-aligned"), "{e}");
+
+    let mut m = base.clone();
+    m.walls = vec![Wall {
+        name: "lying".into(),
+        material: 1,
+        shape: WallShape::Cylinder {
+            base: Vec3::ZERO,
+            axis: Vec3::X,
+            radius_m: 0.1,
+            height_m: 0.3,
+            bottom: false,
+            orifice_radius_m: 0.0,
+            angular_velocity_rad_s: 0.0,
+        },
+    }];
+    assert!(
+        export_liggghts(&m, 1e-5, 10, 5, &dir)
+            .unwrap_err()
+            .to_string()
+            .contains("\"lying\"")
+    );
+
+    let mut m = base.clone();
+    m.laws.normal = NormalLawKind::Linear { stiffness_n_m: 1e4 };
+    let e = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ExportError::UnsupportedLaw {
+                field: "laws.normal",
+                ..
+            }
+        ),
+        "{e}"
+    );
+
+    let mut m = base.clone();
+    m.laws.tangential = TangentialLawKind::Spring { stiffness_n_m: 1e3 };
+    let e = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ExportError::UnsupportedLaw {
+                field: "laws.tangential",
+                ..
+            }
+        ),
+        "{e}"
+    );
+
+    let mut m = base.clone();
+    m.grains.rotation_locked[1] = true;
+    let e = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap_err();
+    assert!(
+        matches!(e, ExportError::RotationLocked { count: 1, first: 1 }),
+        "{e}"
+    );
+
+    assert!(matches!(
+        export_liggghts(&base, 0.0, 10, 5, &dir),
+        Err(ExportError::Argument { name: "dt_s", .. })
+    ));
+    assert!(matches!(
+        export_liggghts(&base, 1e-5, 10, 0, &dir),
+        Err(ExportError::Argument {
+            name: "dump_every",
+            ..
+        })
+    ));
+    let e = export_liggghts(&base, 1e-5, 10, 5, Path::new("/proc/no/such")).unwrap_err();
+    assert!(
+        matches!(e, ExportError::Io { .. }) && e.to_string().contains("/proc/no/such"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

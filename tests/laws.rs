@@ -17,7 +17,7 @@ fn kin(overlap: f64) -> Kinematics {
         dxi_t: Vec3::ZERO,
         w_rel: Vec3::ZERO,
         dtheta: Vec3::ZERO,
-        grain_speed: 0.0,
+        grain_speed_sq: 0.0,
     }
 }
 
@@ -121,10 +121,10 @@ fn grain_speed_friction_variant() {
     let mut k = kin(1e-5);
     k.dxi_t = Vec3::new(5e-4, 0.0, 0.0);
     let mut s = ContactState::default();
-    k.grain_speed = 1e-4;
+    k.grain_speed_sq = 1e-8;
     assert!((law.force(&GEO, &k, 1.0, &friction, &mut s).length() - 0.5).abs() < 1e-12);
     let mut s = ContactState::default();
-    k.grain_speed = 1.0;
+    k.grain_speed_sq = 1.0;
     assert!((law.force(&GEO, &k, 1.0, &friction, &mut s).length() - 0.3).abs() < 1e-12);
 }
 

@@ -52,8 +52,9 @@ pub struct Kinematics {
     pub w_rel: Vec3,
     /// Relative rotation increment during the last step (rad), for the rolling spring.
     pub dtheta: Vec3,
-    /// Largest speed of the two grains (m/s), for the grain-speed friction variant.
-    pub grain_speed: f64,
+    /// Square of the larger speed of the two grains (m²/s²), for the grain-speed friction
+    /// variant.
+    pub grain_speed_sq: f64,
 }
 
 /// Forces and torques on grain i from one contact.

@@ -114,7 +114,9 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
         dxi_t: (v_half - v_half.dot(n) * n) * dt,
         w_rel: s.w_pred[i] - s.w_pred[j],
         dtheta: (s.w[i] - s.w[j]) * dt,
-        grain_speed: s.v_pred[i].length().max(s.v_pred[j].length()),
+        grain_speed_sq: s.v_pred[i]
+            .length_squared()
+            .max(s.v_pred[j].length_squared()),
     };
     let (mi, mj) = (s.mass[i], s.mass[j]);
     let geo = PairGeometry {
@@ -184,7 +186,7 @@ pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallP
         dxi_t: (v_half - v_half.dot(n) * n) * dt,
         w_rel: s.w_pred[i],
         dtheta: s.w[i] * dt,
-        grain_speed: s.v_pred[i].length(),
+        grain_speed_sq: s.v_pred[i].length_squared(),
     };
     let m = s.mass[i];
     WallPair {

@@ -27,7 +27,7 @@ use crate::dynamics::{
 };
 use crate::math::Vec3;
 use crate::model::Model;
-use walls::{KernelWall, Scratch, WallPass, WallSlot, build_walls};
+use walls::{KernelWall, NearWalls, Scratch, WallPass, WallSlot, build_walls};
 
 /// Settings of the kernel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +52,8 @@ pub struct KernelBackend {
     wall_out: Vec<(GrainForces, StepStats)>,
     pool: rayon::ThreadPool,
     step: u64,
+    scratch: Scratch,
+    near: NearWalls,
 }
 
 impl KernelBackend {
@@ -75,6 +77,8 @@ impl KernelBackend {
                     .expect("one thread")
             }),
             step: 0,
+            scratch: Scratch::default(),
+            near: NearWalls::default(),
         }
     }
 
@@ -101,13 +105,87 @@ impl Backend for KernelBackend {
 
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         self.step += 1;
+        if self.threads() == 1 {
+            self.forces_serial(s, ia);
+        } else {
+            self.forces_parallel(s, ia);
+        }
+    }
+}
+
+impl KernelBackend {
+    /// One thread: each pair's forces are added to both grains as it is evaluated. For
+    /// every grain this adds the same terms in the same order as the parallel gather
+    /// (its wall force, then the pairs where it is second, then its own), so the results
+    /// are bit-identical; it only saves the per-pair output array and the second pass.
+    fn forces_serial(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        if self.list.update(s) {
+            self.near = NearWalls::build(&self.walls, s, self.list.skin);
+        }
+        let mut stats = StepStats::default();
+        if self.walls.is_empty() {
+            s.f.iter_mut().for_each(|f| *f = Vec3::ZERO);
+            s.t.iter_mut().for_each(|t| *t = Vec3::ZERO);
+            s.impulse.iter_mut().for_each(|j| *j = Vec3::ZERO);
+        } else {
+            let pass = WallPass {
+                walls: &self.walls,
+                wall_material: &ia.wall_material,
+                laws,
+                dt,
+                correct,
+                step: self.step,
+            };
+            for i in 0..s.len() {
+                let near = self.near.of(i);
+                let (g, st) = pass.grain(s, i, near, &mut self.wall_slots[i], &mut self.scratch);
+                s.f[i] = g.force;
+                s.t[i] = g.torque;
+                s.impulse[i] = g.impulse;
+                stats = stats.merge(st);
+            }
+        }
+        for e in self.list.entries.iter_mut() {
+            let (i, j) = (e.i as usize, e.j as usize);
+            match grain_pair(s, i, j, dt) {
+                Some(c) => {
+                    let law = laws.get(s.material[i], s.material[j]);
+                    let p = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
+                    e.active = true;
+                    e.overlap_over_d = c.overlap_over_d;
+                    s.f[i] += p.force_i;
+                    s.f[j] -= p.force_i;
+                    s.t[i] += p.torque_i;
+                    s.t[j] += p.torque_j;
+                    s.impulse[i] += p.impulse_i;
+                    s.impulse[j] -= p.impulse_i;
+                    stats.grain_contacts += 1;
+                    stats.max_overlap_over_d = stats.max_overlap_over_d.max(c.overlap_over_d);
+                }
+                None if e.active => {
+                    e.active = false;
+                    e.state = ContactState::default();
+                    e.overlap_over_d = 0.0;
+                }
+                None => {}
+            }
+        }
+        ia.stats = stats;
+    }
+
+    /// Several threads: pairs evaluated into their own outputs, then gathered per grain.
+    fn forces_parallel(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
         let list = &mut self.list;
         let (walls, slots, wall_out) = (&self.walls, &mut self.wall_slots, &mut self.wall_out);
+        let near = &mut self.near;
         let step = self.step;
         let wall_material = &ia.wall_material;
         let stats = self.pool.install(|| {
-            list.update(s);
+            if list.update(s) {
+                *near = NearWalls::build(walls, s, list.skin);
+            }
             let st: &GrainState = s;
             list.entries
                 .par_iter_mut()
@@ -131,6 +209,7 @@ impl Backend for KernelBackend {
                     }
                 });
             if !walls.is_empty() {
+                let near_ref: &NearWalls = near;
                 let pass = WallPass {
                     walls,
                     wall_material,
@@ -144,10 +223,11 @@ impl Backend for KernelBackend {
                     .zip(wall_out.par_iter_mut())
                     .enumerate()
                     .for_each_init(Scratch::default, |scr, (i, (sl, out))| {
-                        *out = pass.grain(st, i, sl, scr)
+                        *out = pass.grain(st, i, near_ref.of(i), sl, scr)
                     });
             }
-            // each grain sums its own entries, then those where it is second, in order
+            // each grain sums its wall force, the entries where it is second, then its own,
+            // in entry order (the order in which `forces_serial` adds them)
             let (entries, outs, own) = (&list.entries, &list.out, &list.own);
             let (rev_start, rev) = (&list.rev_start, &list.rev);
             let has_walls = !walls.is_empty();
@@ -165,6 +245,14 @@ impl Backend for KernelBackend {
                         } else {
                             (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
                         };
+                        for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
+                            let (e, o) = (&entries[k as usize], &outs[k as usize]);
+                            if e.active {
+                                fi -= o.force_i;
+                                ti += o.torque_j;
+                                ji -= o.impulse_i;
+                            }
+                        }
                         let (lo, hi) = (own[i] as usize, own[i + 1] as usize);
                         for (e, o) in entries[lo..hi].iter().zip(&outs[lo..hi]) {
                             if e.active {
@@ -173,14 +261,6 @@ impl Backend for KernelBackend {
                                 fi += o.force_i;
                                 ti += o.torque_i;
                                 ji += o.impulse_i;
-                            }
-                        }
-                        for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
-                            let (e, o) = (&entries[k as usize], &outs[k as usize]);
-                            if e.active {
-                                fi -= o.force_i;
-                                ti += o.torque_j;
-                                ji -= o.impulse_i;
                             }
                         }
                         *f = fi;

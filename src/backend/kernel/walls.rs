@@ -154,6 +154,58 @@ pub fn build_walls(model: &Model) -> Vec<KernelWall> {
         .collect()
 }
 
+/// For every grain, the walls within its radius plus `skin` (CSR: `start[i]..start[i+1]`
+/// indexes `walls`). Rebuilt with the neighbour list: until the next rebuild no grain
+/// moves more than half the skin, so no other wall can come into contact.
+#[derive(Clone, Debug, Default)]
+pub struct NearWalls {
+    /// Offsets per grain.
+    pub start: Vec<u32>,
+    /// Wall indices.
+    pub walls: Vec<u16>,
+}
+
+impl NearWalls {
+    /// Build for the current positions.
+    pub fn build(walls: &[KernelWall], s: &GrainState, skin: f64) -> Self {
+        let mut near = NearWalls {
+            start: Vec::with_capacity(s.len() + 1),
+            walls: Vec::new(),
+        };
+        let mut tmp = Vec::new();
+        let mut tris = Vec::new();
+        for i in 0..s.len() {
+            near.start.push(near.walls.len() as u32);
+            let (c, reach) = (s.x[i], s.radius[i] + skin);
+            for (w, wall) in walls.iter().enumerate() {
+                let close = match wall {
+                    KernelWall::Plane { point, normal } => (c - *point).dot(*normal) < reach,
+                    KernelWall::Cylinder(cyl) => {
+                        tmp.clear();
+                        cyl.contacts(c, reach, &mut tmp);
+                        !tmp.is_empty()
+                    }
+                    KernelWall::Mesh { grid, .. } => {
+                        grid.candidates(c, reach, &mut tris);
+                        !tris.is_empty()
+                    }
+                };
+                if close {
+                    near.walls.push(w as u16);
+                }
+            }
+        }
+        near.start.push(near.walls.len() as u32);
+        near
+    }
+
+    /// The walls near grain i.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u16] {
+        &self.walls[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
 /// A wall contact history of one grain.
 #[derive(Clone, Copy, Debug)]
 pub struct WallSlot {
@@ -194,13 +246,19 @@ impl WallPass<'_> {
         &self,
         s: &GrainState,
         i: usize,
+        near: &[u16],
         slots: &mut Vec<WallSlot>,
         scr: &mut Scratch,
     ) -> (GrainForces, StepStats) {
         let (c, r) = (s.x[i], s.radius[i]);
         let mut acc = GrainForces::default();
         let mut stats = StepStats::default();
-        for (w, wall) in self.walls.iter().enumerate() {
+        if near.is_empty() {
+            slots.clear();
+            return (acc, stats);
+        }
+        for &w in near {
+            let (w, wall) = (w as usize, &self.walls[w as usize]);
             match wall {
                 KernelWall::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(c, r, *point, *normal) {

@@ -28,7 +28,7 @@ impl Generalized {
     /// use mixdem::math::Vec3;
     /// let law = Generalized { k: 2.0, alpha: 2.0, c: 0.5 };
     /// let k = Kinematics { overlap: 3.0, overlap_rate: 2.0, normal: Vec3::Z, v_t: Vec3::ZERO,
-    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed: 0.0 };
+    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed_sq: 0.0 };
     /// assert_eq!(law.force(&k).total(), 2.0 * 9.0 + 0.5 * 2.0);
     /// ```
     #[inline]

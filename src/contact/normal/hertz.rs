@@ -23,7 +23,7 @@ impl Hertz {
     /// use mixdem::math::Vec3;
     /// let g = PairGeometry { r_eff: 0.01, m_eff: 1.0, i_roll: 0.0 };
     /// let k = Kinematics { overlap: 1e-4, overlap_rate: 0.0, normal: Vec3::Z, v_t: Vec3::ZERO,
-    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed: 0.0 };
+    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed_sq: 0.0 };
     /// // 4/3 · 1e9 · 0.1 · 1e-6 = 133.33 N
     /// let f = Hertz { e_star: 1e9 }.force(&g, &k).total();
     /// assert!((f - 133.333_333_333).abs() < 1e-6);

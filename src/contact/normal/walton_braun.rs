@@ -27,7 +27,7 @@ impl WaltonBraun {
     /// let law = WaltonBraun { k_load: 1.0, k_unload: 4.0 };
     /// let mut s = ContactState::default();
     /// let mut k = Kinematics { overlap: 1.0, overlap_rate: 1.0, normal: Vec3::Z, v_t: Vec3::ZERO,
-    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed: 0.0 };
+    ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed_sq: 0.0 };
     /// assert_eq!(law.force(&k, &mut s).total(), 1.0); // loading: k1 δ
     /// k.overlap = 0.875;
     /// // unloading: δ0 = 1 · (1 − 1/4) = 0.75, F = 4 (0.875 − 0.75) = 0.5

@@ -55,7 +55,7 @@ impl Coulomb {
     ) -> Option<Vec3> {
         let fn_c = fn_n.max(0.0);
         let mu = if self.by_grain_speed {
-            if k.grain_speed <= self.epsilon {
+            if k.grain_speed_sq <= self.epsilon * self.epsilon {
                 self.mu_static
             } else {
                 self.mu_dynamic

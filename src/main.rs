@@ -162,6 +162,9 @@ enum BenchCommand {
         /// A quick subset (impacts, oblique impact, incline; three dt values).
         #[arg(long)]
         quick: bool,
+        /// Only redraw accuracy.png (into --out) from an existing accuracy.csv.
+        #[arg(long)]
+        replot: Option<PathBuf>,
     },
 }
 
@@ -319,9 +322,16 @@ fn real_main() -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench {
-            which: BenchCommand::Accuracy { out, quick },
+            which: BenchCommand::Accuracy { out, quick, replot },
         } => {
             use mixdem::experiments::accuracy;
+            if let Some(csv) = replot {
+                let rows = accuracy::read_csv(&csv).map_err(anyhow::Error::msg)?;
+                std::fs::create_dir_all(&out)?;
+                accuracy::write_png(&rows, &out).context("writing accuracy.png")?;
+                println!("wrote {}", out.join("accuracy.png").display());
+                return Ok(ExitCode::SUCCESS);
+            }
             let sweep = if quick {
                 accuracy::Sweep::quick()
             } else {

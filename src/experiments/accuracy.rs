@@ -321,8 +321,12 @@ pub fn write_csv(rows: &[AccuracyRow], dir: &Path) -> Result<(), OutputError> {
 /// one series per backend (and knob), the default settings marked.
 pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::plot::PlotError> {
     use crate::output::plot::{Figure, Panel, Series, write_png};
-    let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
-    cases.dedup();
+    let mut cases: Vec<&str> = Vec::new();
+    for r in rows {
+        if !cases.contains(&r.case.as_str()) {
+            cases.push(&r.case);
+        }
+    }
     let panels = cases
         .iter()
         .map(|case| {
@@ -340,11 +344,15 @@ pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::
                     .iter()
                     .map(|b| Series {
                         label: b.to_string(),
-                        points: mine
-                            .iter()
-                            .filter(|r| r.backend == *b)
-                            .map(|r| (r.wall_s, r.error))
-                            .collect(),
+                        points: {
+                            let mut p: Vec<(f64, f64)> = mine
+                                .iter()
+                                .filter(|r| r.backend == *b)
+                                .map(|r| (r.wall_s, r.error))
+                                .collect();
+                            p.sort_by(|a, b| a.0.total_cmp(&b.0));
+                            p
+                        },
                     })
                     .collect(),
                 markers: mine
@@ -362,4 +370,37 @@ pub fn write_png(rows: &[AccuracyRow], dir: &Path) -> Result<(), crate::output::
         panel_size_px: (480, 360),
     };
     write_png(&fig, &dir.join("accuracy.png"))
+}
+
+/// Read back an `accuracy.csv` written by [`write_csv`] (to redraw its figure).
+pub fn read_csv(path: &Path) -> Result<Vec<AccuracyRow>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| {
+            let f: Vec<&str> = l.split(',').collect();
+            let bad = || {
+                format!(
+                    "{}:{}: expected case,backend,safety,skin_over_d,error,wall_s,default",
+                    path.display(),
+                    n + 1
+                )
+            };
+            if f.len() != 7 {
+                return Err(bad());
+            }
+            let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
+            Ok(AccuracyRow {
+                case: f[0].into(),
+                backend: f[1].into(),
+                safety: num(f[2])?,
+                skin_over_d: num(f[3])?,
+                error: num(f[4])?,
+                wall_s: num(f[5])?,
+                default: f[6].trim() == "true",
+            })
+        })
+        .collect()
 }

@@ -10,26 +10,30 @@ fn bits(v: &[mixdem::math::Vec3]) -> Vec<[u64; 3]> {
         .collect()
 }
 
-/// Kernel results are bit-identical for 1 and 2 threads: every pair is evaluated into its
-/// own entry and every grain sums its entries in a fixed order.
+/// Kernel results are bit-identical for 1, 2 and 3 threads: every grain receives its
+/// wall, second-grain and own pair terms in entry order, whatever the chunking.
 #[test]
 fn kernel_is_bit_identical_for_any_thread_count() {
     let m = small_bed(12, 6, 0.01, 0.3, 5);
     let dt = auto_dt(&m);
     let mut a = kernel_sim(&m, dt, 1);
-    let mut b = kernel_sim(&m, dt, 2);
+    // 2 and 3 threads: different chunkings of the parallel path (4 chunks per thread)
+    let mut others = [kernel_sim(&m, dt, 2), kernel_sim(&m, dt, 3)];
     for _ in 0..1500 {
         a.step();
-        b.step();
+        others.iter_mut().for_each(|b| b.step());
     }
     assert!(
         a.stats().grain_contacts > 300,
         "the bed must be in contact: {:?}",
         a.stats()
     );
-    assert_eq!(bits(&a.state.x), bits(&b.state.x));
-    assert_eq!(bits(&a.state.v), bits(&b.state.v));
-    assert_eq!(bits(&a.state.w), bits(&b.state.w));
+    for b in &others {
+        assert_eq!(bits(&a.state.x), bits(&b.state.x));
+        assert_eq!(bits(&a.state.v), bits(&b.state.v));
+        assert_eq!(bits(&a.state.w), bits(&b.state.w));
+        assert_eq!(a.stats(), b.stats());
+    }
 }
 
 /// Kernel and Rapier backends find the same contacts and give the same trajectories over

@@ -14,4 +14,10 @@ pub trait Backend {
     /// Evaluate all contact forces at the current positions `s.x` into `s.f` / `s.t`,
     /// through `ia` (which holds the laws and histories).
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions);
+
+    /// Run `f` on the backend's worker threads (the integrator's per-grain loops go
+    /// there, so `--threads` holds for the whole step). Default: the caller's pool.
+    fn install(&self, f: &mut (dyn FnMut() + Send)) {
+        f()
+    }
 }

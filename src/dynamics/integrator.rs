@@ -13,6 +13,8 @@
 //! the scheme is second order, symplectic for conservative forces.
 
 use super::GrainState;
+use rayon::prelude::*;
+
 use crate::math::{Quat, Vec3};
 
 /// The velocity Verlet integrator.
@@ -28,40 +30,74 @@ pub struct VelocityVerlet {
 }
 
 impl VelocityVerlet {
-    /// Steps 1–2: half kick and drift; prepares the predicted velocities.
+    /// Steps 1–2: half kick and drift; prepares the predicted velocities. Per grain, so it
+    /// runs on the current rayon pool with the same result for any number of threads.
     pub fn kick_drift(&self, s: &mut GrainState) {
-        let (dt, h) = (self.dt, 0.5 * self.dt);
-        for i in 0..s.len() {
-            let a = s.f[i] / s.mass[i] + self.gravity;
-            let v_half = s.v[i] + h * a;
-            s.v[i] = v_half;
-            s.v_pred[i] = v_half + h * a;
-            s.x[i] += dt * v_half;
-            if !s.rotation_locked[i] {
-                let alpha = s.t[i] / s.inertia[i];
-                let w_half = s.w[i] + h * alpha;
-                s.w[i] = w_half;
-                s.w_pred[i] = w_half + h * alpha;
-                let angle = w_half.length() * dt;
-                if self.track_orientation && angle > 0.0 {
-                    let dq = Quat::from_axis_angle(w_half / w_half.length(), angle);
-                    s.q[i] = (dq * s.q[i]).normalize();
+        let (dt, h, g) = (self.dt, 0.5 * self.dt, self.gravity);
+        s.x.par_iter_mut()
+            .zip(s.v.par_iter_mut())
+            .zip(s.v_pred.par_iter_mut())
+            .zip(s.f.par_iter().zip(s.mass.par_iter()))
+            .with_min_len(1024)
+            .for_each(|(((x, v), vp), (f, m))| {
+                let a = *f / *m + g;
+                let v_half = *v + h * a;
+                *v = v_half;
+                *vp = v_half + h * a;
+                *x += dt * v_half;
+            });
+        let track = self.track_orientation;
+        s.w.par_iter_mut()
+            .zip(s.w_pred.par_iter_mut())
+            .zip(s.q.par_iter_mut())
+            .zip(
+                s.t.par_iter()
+                    .zip(s.inertia.par_iter())
+                    .zip(s.rotation_locked.par_iter()),
+            )
+            .with_min_len(1024)
+            .for_each(|(((w, wp), q), ((t, inertia), locked))| {
+                if *locked {
+                    *wp = *w;
+                    return;
                 }
-            } else {
-                s.w_pred[i] = s.w[i];
-            }
-        }
+                let alpha = *t / *inertia;
+                let w_half = *w + h * alpha;
+                *w = w_half;
+                *wp = w_half + h * alpha;
+                if track {
+                    let len = w_half.length();
+                    if len > 0.0 {
+                        let dq = Quat::from_axis_angle(w_half / len, len * dt);
+                        *q = (dq * *q).normalize();
+                    }
+                }
+            });
     }
 
     /// Step 4: the second half kick with the new forces; advances the clock.
     pub fn kick(&self, s: &mut GrainState) {
-        let h = 0.5 * self.dt;
-        for i in 0..s.len() {
-            s.v[i] += h * (s.f[i] / s.mass[i] + self.gravity) + s.impulse[i] / s.mass[i];
-            if !s.rotation_locked[i] {
-                s.w[i] += h * (s.t[i] / s.inertia[i]);
-            }
-        }
+        let (h, g) = (0.5 * self.dt, self.gravity);
+        s.v.par_iter_mut()
+            .zip(
+                s.f.par_iter()
+                    .zip(s.impulse.par_iter())
+                    .zip(s.mass.par_iter()),
+            )
+            .with_min_len(1024)
+            .for_each(|(v, ((f, j), m))| *v += h * (*f / *m + g) + *j / *m);
+        s.w.par_iter_mut()
+            .zip(
+                s.t.par_iter()
+                    .zip(s.inertia.par_iter())
+                    .zip(s.rotation_locked.par_iter()),
+            )
+            .with_min_len(1024)
+            .for_each(|(w, ((t, inertia), locked))| {
+                if !*locked {
+                    *w += h * (*t / *inertia);
+                }
+            });
         s.step += 1;
         s.time = s.step as f64 * self.dt;
     }

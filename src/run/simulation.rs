@@ -46,10 +46,12 @@ impl Simulation {
 
     /// Advance one time step.
     pub fn step(&mut self) {
-        self.integrator.kick_drift(&mut self.state);
+        let (integrator, state) = (self.integrator, &mut self.state);
+        self.backend.install(&mut || integrator.kick_drift(state));
         self.backend
             .compute_forces(&mut self.state, &mut self.interactions);
-        self.integrator.kick(&mut self.state);
+        let state = &mut self.state;
+        self.backend.install(&mut || integrator.kick(state));
     }
 
     /// Counters of the last force evaluation.

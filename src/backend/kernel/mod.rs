@@ -12,6 +12,7 @@
 //! the work was split, so results are bit-identical for any number of threads.
 
 mod cells;
+mod chunked;
 mod neighbours;
 mod walls;
 
@@ -22,9 +23,7 @@ use rayon::prelude::*;
 
 use crate::backend::Backend;
 use crate::contact::ContactState;
-use crate::dynamics::{
-    GrainForces, GrainState, Interactions, StepStats, evaluate_pair, grain_pair,
-};
+use crate::dynamics::{GrainState, Interactions, StepStats, evaluate_pair, grain_pair};
 use crate::math::Vec3;
 use crate::model::Model;
 use walls::{KernelWall, NearWalls, Scratch, WallPass, WallSlot, build_walls};
@@ -49,7 +48,6 @@ pub struct KernelBackend {
     list: NeighbourList,
     walls: Vec<KernelWall>,
     wall_slots: Vec<Vec<WallSlot>>,
-    wall_out: Vec<(GrainForces, StepStats)>,
     pool: rayon::ThreadPool,
     step: u64,
     scratch: Scratch,
@@ -68,7 +66,6 @@ impl KernelBackend {
             list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
             walls: build_walls(model),
             wall_slots: vec![Vec::new(); n],
-            wall_out: vec![Default::default(); n],
             // building a pool fails only if the OS refuses threads; fall back to one thread
             pool: pool.build().unwrap_or_else(|_| {
                 rayon::ThreadPoolBuilder::new()
@@ -103,6 +100,10 @@ impl Backend for KernelBackend {
         "kernel"
     }
 
+    fn install(&self, f: &mut (dyn FnMut() + Send)) {
+        self.pool.install(f)
+    }
+
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         self.step += 1;
         if self.threads() == 1 {
@@ -120,7 +121,7 @@ impl KernelBackend {
     /// are bit-identical; it only saves the per-pair output array and the second pass.
     fn forces_serial(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
-        if self.list.update(s) {
+        if self.list.update(s, false) {
             self.near = NearWalls::build(&self.walls, s, self.list.skin);
         }
         let mut stats = StepStats::default();
@@ -174,106 +175,58 @@ impl KernelBackend {
         ia.stats = stats;
     }
 
-    /// Several threads: pairs evaluated into their own outputs, then gathered per grain.
+    /// Several threads: walls per grain, then the pairs in grain chunks (`chunked.rs`);
+    /// bit-identical to [`Self::forces_serial`].
     fn forces_parallel(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
-        let list = &mut self.list;
-        let (walls, slots, wall_out) = (&self.walls, &mut self.wall_slots, &mut self.wall_out);
-        let near = &mut self.near;
+        let n_chunks = 4 * self.threads();
+        let (list, walls, slots, near) = (
+            &mut self.list,
+            &self.walls,
+            &mut self.wall_slots,
+            &mut self.near,
+        );
         let step = self.step;
         let wall_material = &ia.wall_material;
         let stats = self.pool.install(|| {
-            if list.update(s) {
+            if list.update(s, true) {
                 *near = NearWalls::build(walls, s, list.skin);
             }
+            let mut f = std::mem::take(&mut s.f);
+            let mut t = std::mem::take(&mut s.t);
+            let mut imp = std::mem::take(&mut s.impulse);
             let st: &GrainState = s;
-            list.entries
+            let near_ref: &NearWalls = near;
+            let pass = WallPass {
+                walls,
+                wall_material,
+                laws,
+                dt,
+                correct,
+                step,
+            };
+            let wall_stats = slots
                 .par_iter_mut()
-                .zip(list.out.par_iter_mut())
-                .with_min_len(512)
-                .for_each(|(e, out)| {
-                    let (i, j) = (e.i as usize, e.j as usize);
-                    match grain_pair(st, i, j, dt) {
-                        Some(c) => {
-                            let law = laws.get(st.material[i], st.material[j]);
-                            *out = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
-                            e.active = true;
-                            e.overlap_over_d = c.overlap_over_d;
-                        }
-                        None if e.active => {
-                            e.active = false;
-                            e.state = ContactState::default();
-                            e.overlap_over_d = 0.0;
-                        }
-                        None => {}
-                    }
-                });
-            if !walls.is_empty() {
-                let near_ref: &NearWalls = near;
-                let pass = WallPass {
-                    walls,
-                    wall_material,
-                    laws,
-                    dt,
-                    correct,
-                    step,
-                };
-                slots
-                    .par_iter_mut()
-                    .zip(wall_out.par_iter_mut())
-                    .enumerate()
-                    .for_each_init(Scratch::default, |scr, (i, (sl, out))| {
-                        *out = pass.grain(st, i, near_ref.of(i), sl, scr)
-                    });
-            }
-            // each grain sums its wall force, the entries where it is second, then its own,
-            // in entry order (the order in which `forces_serial` adds them)
-            let (entries, outs, own) = (&list.entries, &list.out, &list.own);
-            let (rev_start, rev) = (&list.rev_start, &list.rev);
-            let has_walls = !walls.is_empty();
-            let grain_stats =
-                s.f.par_iter_mut()
-                    .zip(s.t.par_iter_mut())
-                    .zip(s.impulse.par_iter_mut())
-                    .enumerate()
-                    .with_min_len(256)
-                    .map(|(i, ((f, t), imp))| {
-                        let mut st = StepStats::default();
-                        let (mut fi, mut ti, mut ji) = if has_walls {
-                            let w = &wall_out[i].0;
-                            (w.force, w.torque, w.impulse)
-                        } else {
-                            (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
-                        };
-                        for &k in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
-                            let (e, o) = (&entries[k as usize], &outs[k as usize]);
-                            if e.active {
-                                fi -= o.force_i;
-                                ti += o.torque_j;
-                                ji -= o.impulse_i;
-                            }
-                        }
-                        let (lo, hi) = (own[i] as usize, own[i + 1] as usize);
-                        for (e, o) in entries[lo..hi].iter().zip(&outs[lo..hi]) {
-                            if e.active {
-                                st.grain_contacts += 1;
-                                st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
-                                fi += o.force_i;
-                                ti += o.torque_i;
-                                ji += o.impulse_i;
-                            }
-                        }
-                        *f = fi;
-                        *t = ti;
-                        *imp = ji;
-                        st
-                    })
-                    .reduce(StepStats::default, StepStats::merge);
-            let wall_stats = wall_out
-                .par_iter()
-                .map(|o| o.1)
+                .zip(f.par_iter_mut())
+                .zip(t.par_iter_mut())
+                .zip(imp.par_iter_mut())
+                .enumerate()
+                .with_min_len(256)
+                .map_init(Scratch::default, |scr, (i, (((sl, fi), ti), ii))| {
+                    let (g, w) = pass.grain(st, i, near_ref.of(i), sl, scr);
+                    *fi = g.force;
+                    *ti = g.torque;
+                    *ii = g.impulse;
+                    w
+                })
                 .reduce(StepStats::default, StepStats::merge);
-            grain_stats.merge(wall_stats)
+            let pair_stats = chunked::pairs_chunked(
+                list, st, &mut f, &mut t, &mut imp, laws, dt, correct, n_chunks,
+            );
+            s.f = f;
+            s.t = t;
+            s.impulse = imp;
+            wall_stats.merge(pair_stats)
         });
         ia.stats = stats;
     }

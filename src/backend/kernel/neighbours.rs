@@ -7,8 +7,9 @@
 //! pairs that stay listed.
 
 use super::cells::CellGrid;
+use super::chunked::CrossOut;
 use crate::contact::ContactState;
-use crate::dynamics::{GrainState, PairForces};
+use crate::dynamics::GrainState;
 use crate::math::Vec3;
 
 /// One listed pair.
@@ -31,9 +32,8 @@ pub struct Entry {
 pub struct NeighbourList {
     /// Entries sorted by (i, j).
     pub entries: Vec<Entry>,
-    /// Forces of each entry at the last evaluation (valid where the entry is active);
-    /// apart from the entries so that the pass over all listed pairs streams less memory.
-    pub out: Vec<PairForces>,
+    /// Outputs of the cross pairs of a chunked evaluation (`chunked.rs`), by entry.
+    pub out: Vec<CrossOut>,
     /// `own[i]..own[i+1]`: the entries whose first grain is i.
     pub own: Vec<u32>,
     /// `rev_start[j]..rev_start[j+1]` index `rev`: the entries whose second grain is j,
@@ -58,14 +58,21 @@ impl NeighbourList {
         }
     }
 
-    /// Rebuild if needed; returns true if it did.
-    pub fn update(&mut self, s: &GrainState) -> bool {
+    /// Rebuild if needed (checked on the current rayon pool if `parallel`); returns true
+    /// if it did.
+    pub fn update(&mut self, s: &GrainState, parallel: bool) -> bool {
+        use rayon::prelude::*;
         let limit = 0.25 * self.skin * self.skin;
+        let moved = |(x, r): (&Vec3, &Vec3)| (*x - *r).length_squared() > limit;
         let stale = self.x_ref.len() != s.len()
-            || s.x
-                .iter()
-                .zip(&self.x_ref)
-                .any(|(x, r)| (*x - *r).length_squared() > limit);
+            || if parallel {
+                s.x.par_iter()
+                    .zip(self.x_ref.par_iter())
+                    .with_min_len(4096)
+                    .any(moved)
+            } else {
+                s.x.iter().zip(&self.x_ref).any(moved)
+            };
         if stale {
             self.rebuild(s);
         }
@@ -133,7 +140,7 @@ impl NeighbourList {
             rev[fill[e.j as usize] as usize] = k as u32;
             fill[e.j as usize] += 1;
         }
-        self.out = vec![PairForces::default(); entries.len()];
+        self.out = vec![CrossOut::default(); entries.len()];
         self.entries = entries;
         self.own = own;
         self.rev_start = rev_start;

@@ -1,0 +1,198 @@
+//! The kernel's parallel force evaluation in grain chunks, bit-identical to the serial one.
+//!
+//! The grains are cut into contiguous index ranges (chunks) with about the same number of
+//! listed pairs each. A pair whose second grain lies in a later chunk is a *cross* pair.
+//! 1. every grain gets its wall force (parallel over grains);
+//! 2. the cross pairs are evaluated into their outputs (parallel over chunks);
+//! 3. each chunk, in parallel, first adds to its grains the cross pairs where they are
+//!    second, in entry order, then walks its own entries in order as the serial path does:
+//!    a pair inside the chunk is evaluated and added to both grains, a cross pair only to
+//!    its first grain.
+//!
+//! Every grain thus receives the same terms in the same order as in the serial path (wall,
+//! then the pairs where it is second, then its own, each in entry order), whatever the
+//! chunking: the result does not depend on the number of threads.
+
+use rayon::prelude::*;
+
+use super::neighbours::{Entry, NeighbourList};
+use crate::contact::{ContactState, PairTable};
+use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair};
+use crate::math::Vec3;
+
+/// The output of a cross pair (evaluated before the chunks that use it).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CrossOut {
+    /// In contact.
+    pub active: bool,
+    /// Its forces (valid when active).
+    pub forces: PairForces,
+}
+
+/// Evaluate one listed pair; updates its entry and returns its forces if touching.
+#[inline]
+pub(super) fn eval_entry(
+    s: &GrainState,
+    e: &mut Entry,
+    laws: &PairTable,
+    dt: f64,
+    correct: bool,
+) -> Option<PairForces> {
+    let (i, j) = (e.i as usize, e.j as usize);
+    match grain_pair(s, i, j, dt) {
+        Some(c) => {
+            let law = laws.get(s.material[i], s.material[j]);
+            let p = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
+            e.active = true;
+            e.overlap_over_d = c.overlap_over_d;
+            Some(p)
+        }
+        None => {
+            if e.active {
+                e.active = false;
+                e.state = ContactState::default();
+                e.overlap_over_d = 0.0;
+            }
+            None
+        }
+    }
+}
+
+/// Grain ranges of `n_chunks` chunks with about equal numbers of listed pairs.
+fn chunk_bounds(own: &[u32], n_chunks: usize) -> Vec<usize> {
+    let n = own.len() - 1;
+    let total = own[n] as usize;
+    let mut bounds = vec![0usize];
+    let mut g = 0usize;
+    for c in 1..n_chunks {
+        let target = total * c / n_chunks;
+        while g < n && (own[g] as usize) < target {
+            g += 1;
+        }
+        if g > *bounds.last().unwrap_or(&0) {
+            bounds.push(g);
+        }
+    }
+    bounds.push(n);
+    bounds
+}
+
+/// Split `v` into consecutive mutable pieces at the given cut points.
+fn split_at<'a, T>(mut v: &'a mut [T], cuts: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(cuts.len());
+    let mut at = 0;
+    for &c in cuts {
+        let (a, b) = v.split_at_mut(c - at);
+        out.push(a);
+        v = b;
+        at = c;
+    }
+    out.push(v);
+    out
+}
+
+/// Pair forces of all listed pairs added onto `f`, `t`, `imp`, which hold the wall terms
+/// already; returns the pair statistics.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn pairs_chunked(
+    list: &mut NeighbourList,
+    s: &GrainState,
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+    imp: &mut [Vec3],
+    laws: &PairTable,
+    dt: f64,
+    correct: bool,
+    n_chunks: usize,
+) -> StepStats {
+    let bounds = chunk_bounds(&list.own, n_chunks);
+    let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
+    let cuts_e: Vec<usize> = cuts_g.iter().map(|&g| list.own[g] as usize).collect();
+    let chunk_of_end: Vec<usize> = bounds[1..].to_vec();
+    let NeighbourList {
+        entries,
+        out,
+        own,
+        rev_start,
+        rev,
+        ..
+    } = list;
+    // 2. cross pairs into their outputs
+    let cross_stats = split_at(entries, &cuts_e)
+        .into_par_iter()
+        .zip(split_at(out, &cuts_e).into_par_iter())
+        .zip(chunk_of_end.par_iter())
+        .map(|((es, os), &g_hi)| {
+            let mut st = StepStats::default();
+            for (e, o) in es.iter_mut().zip(os.iter_mut()) {
+                if e.j as usize >= g_hi {
+                    match eval_entry(s, e, laws, dt, correct) {
+                        Some(p) => {
+                            *o = CrossOut {
+                                active: true,
+                                forces: p,
+                            };
+                            st.grain_contacts += 1;
+                            st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
+                        }
+                        None => o.active = false,
+                    }
+                }
+            }
+            st
+        })
+        .reduce(StepStats::default, StepStats::merge);
+    // 3. each chunk: cross pairs where its grains are second, then its own entries
+    let out: &[CrossOut] = out;
+    let (own, rev_start, rev) = (&*own, &*rev_start, &*rev);
+    let chunk_stats = split_at(entries, &cuts_e)
+        .into_par_iter()
+        .zip(split_at(f, &cuts_g).into_par_iter())
+        .zip(split_at(t, &cuts_g).into_par_iter())
+        .zip(split_at(imp, &cuts_g).into_par_iter())
+        .zip(bounds.par_windows(2))
+        .map(|((((es, fc), tc), ic), w)| {
+            let (g_lo, g_hi) = (w[0], w[1]);
+            let e_lo = own[g_lo] as usize;
+            let mut st = StepStats::default();
+            for g in g_lo..g_hi {
+                for &k in &rev[rev_start[g] as usize..rev_start[g + 1] as usize] {
+                    let k = k as usize;
+                    if k >= e_lo {
+                        break; // entries of this chunk come next, in the walk below
+                    }
+                    let o = &out[k];
+                    if o.active {
+                        let (l, o) = (g - g_lo, &o.forces);
+                        fc[l] -= o.force_i;
+                        tc[l] += o.torque_j;
+                        ic[l] -= o.impulse_i;
+                    }
+                }
+            }
+            for (k, e) in es.iter_mut().enumerate() {
+                let (i, j) = (e.i as usize - g_lo, e.j as usize);
+                if j >= g_hi {
+                    if e.active {
+                        let o = &out[e_lo + k].forces;
+                        fc[i] += o.force_i;
+                        tc[i] += o.torque_i;
+                        ic[i] += o.impulse_i;
+                    }
+                } else if let Some(p) = eval_entry(s, e, laws, dt, correct) {
+                    let j = j - g_lo;
+                    fc[i] += p.force_i;
+                    fc[j] -= p.force_i;
+                    tc[i] += p.torque_i;
+                    tc[j] += p.torque_j;
+                    ic[i] += p.impulse_i;
+                    ic[j] -= p.impulse_i;
+                    st.grain_contacts += 1;
+                    st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
+                }
+            }
+            st
+        })
+        .reduce(StepStats::default, StepStats::merge);
+    cross_stats.merge(chunk_stats)
+}

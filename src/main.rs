@@ -197,12 +197,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
             threads,
             liggghts,
         } => {
-            let model = match scenario::load_path(&path) {
-                Ok(m) => m,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return Ok(ExitCode::from(2));
-                }
+            let Some(model) = load(&path) else {
+                return Ok(ExitCode::from(2));
             };
             let tol = if liggghts || against.is_some() {
                 compare::Tolerances::against_external()
@@ -259,12 +255,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     duration,
                 },
         } => {
-            let model = match scenario::load_path(&path) {
-                Ok(m) => m,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return Ok(ExitCode::from(2));
-                }
+            let Some(model) = load(&path) else {
+                return Ok(ExitCode::from(2));
             };
             match export_liggghts(&model, duration, &out) {
                 Ok(report) => {
@@ -390,12 +382,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
             threads,
             allow_unstable,
         } => {
-            let model = match scenario::load_path(&path) {
-                Ok(m) => m,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return Ok(ExitCode::from(2));
-                }
+            let Some(model) = load(&path) else {
+                return Ok(ExitCode::from(2));
             };
             if let Some(d) = duration
                 && !(d.is_finite() && d > 0.0)
@@ -488,4 +476,11 @@ fn run_liggghts(
         dir.join("log.txt").display()
     );
     Ok(report.dump_dir)
+}
+
+/// Load and validate a scenario; on bad input print the error (exit code 2 follows).
+fn load(path: &std::path::Path) -> Option<mixdem::model::Model> {
+    scenario::load_path(path)
+        .map_err(|e| eprintln!("error: {e}"))
+        .ok()
 }

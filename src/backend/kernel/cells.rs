@@ -6,12 +6,68 @@
 
 use crate::math::Vec3;
 
-/// Points sorted into cubic cells of side `cell` (counting sort, CSR layout).
-#[derive(Clone, Debug, Default)]
-pub struct CellGrid {
+/// The geometry of a uniform grid of cubic cells over a box: which cell a point is in.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct GridIndex {
     origin: Vec3,
     inv: f64,
     dims: [usize; 3],
+}
+
+impl GridIndex {
+    /// Cells of side at least `cell` over the box `lo..hi`; the side grows by 1.5× until
+    /// there are at most `max_cells` cells.
+    pub fn fit(lo: Vec3, hi: Vec3, cell: f64, max_cells: usize) -> Self {
+        let mut side = cell.max(1e-12);
+        loop {
+            let ext = hi - lo;
+            let d = [0, 1, 2].map(|k| ((ext[k] / side).floor() as usize + 1).max(1));
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
+                return GridIndex {
+                    origin: lo,
+                    inv: 1.0 / side,
+                    dims: d,
+                };
+            }
+            side *= 1.5;
+        }
+    }
+
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    /// The (clamped) cell of a point.
+    #[inline]
+    pub fn cell_of(&self, p: Vec3) -> [usize; 3] {
+        let r = (p - self.origin) * self.inv;
+        [0, 1, 2].map(|k| {
+            let c = r[k].floor();
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(self.dims[k] - 1)
+            }
+        })
+    }
+
+    /// The linear index of a cell.
+    #[inline]
+    pub fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    /// The cells per axis.
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+}
+
+/// Points sorted into cubic cells of side `cell` (counting sort, CSR layout).
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid {
+    grid: GridIndex,
     start: Vec<u32>,
     items: Vec<u32>,
 }
@@ -21,29 +77,15 @@ impl CellGrid {
     /// have more than ~8 cells per point).
     pub fn build(points: &[Vec3], cell: f64) -> Self {
         let (lo, hi) = bounds(points);
-        let n = points.len().max(1);
-        let mut side = cell.max(1e-12);
-        let dims = loop {
-            let ext = hi - lo;
-            let d = [0, 1, 2].map(|k| ((ext[k] / side).floor() as usize + 1).max(1));
-            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= 8 * n + 64 {
-                break d;
-            }
-            side *= 1.5;
-        };
+        let g = GridIndex::fit(lo, hi, cell, 8 * points.len().max(1) + 64);
         let mut grid = CellGrid {
-            origin: lo,
-            inv: 1.0 / side,
-            dims,
+            grid: g,
             start: Vec::new(),
             items: Vec::new(),
         };
-        let ncell = dims[0] * dims[1] * dims[2];
+        let ncell = g.cells();
         let mut count = vec![0u32; ncell + 1];
-        let cells: Vec<usize> = points
-            .iter()
-            .map(|p| grid.index(grid.cell_of(*p)))
-            .collect();
+        let cells: Vec<usize> = points.iter().map(|p| g.index(g.cell_of(*p))).collect();
         for &c in &cells {
             count[c + 1] += 1;
         }
@@ -61,34 +103,16 @@ impl CellGrid {
         grid
     }
 
-    /// The (clamped) cell of a point.
-    #[inline]
-    pub fn cell_of(&self, p: Vec3) -> [usize; 3] {
-        let r = (p - self.origin) * self.inv;
-        [0, 1, 2].map(|k| {
-            let c = r[k].floor();
-            if c.is_nan() || c < 0.0 {
-                0
-            } else {
-                (c as usize).min(self.dims[k] - 1)
-            }
-        })
-    }
-
-    #[inline]
-    fn index(&self, c: [usize; 3]) -> usize {
-        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
-    }
-
     /// Call `f` for every point in the 27 cells around the cell of `p`, in a fixed order.
     #[inline]
     pub fn for_each_near(&self, p: Vec3, mut f: impl FnMut(u32)) {
-        let c = self.cell_of(p);
-        let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(self.dims[k] - 1);
+        let g = &self.grid;
+        let (c, dims) = (g.cell_of(p), g.dims());
+        let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(dims[k] - 1);
         for z in range(2) {
             for y in range(1) {
                 for x in range(0) {
-                    let idx = self.index([x, y, z]);
+                    let idx = g.index([x, y, z]);
                     for &i in &self.items[self.start[idx] as usize..self.start[idx + 1] as usize] {
                         f(i);
                     }

@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use super::cells::GridIndex;
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::{
     GrainForces, GrainState, StepStats, WallContact, evaluate_wall, wall_contact,
@@ -16,9 +17,7 @@ use crate::model::{Model, WallShape};
 /// A static uniform grid of triangles (by their bounding boxes) for candidate searches.
 #[derive(Clone, Debug)]
 pub struct TriangleGrid {
-    origin: Vec3,
-    inv: f64,
-    dims: [usize; 3],
+    grid: GridIndex,
     start: Vec<u32>,
     items: Vec<u32>,
 }
@@ -36,29 +35,20 @@ impl TriangleGrid {
             lo = lo.min(a);
             hi = hi.max(b);
         }
-        let mut side = cell.max(1e-9);
-        let dims = loop {
-            let d = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / side).floor() as usize + 1).max(1));
-            if d[0] * d[1] * d[2] <= 64 * mesh.triangles.len() + 64 {
-                break d;
-            }
-            side *= 1.5;
-        };
+        let grid = GridIndex::fit(lo, hi, cell, 64 * mesh.triangles.len() + 64);
         let mut g = TriangleGrid {
-            origin: lo,
-            inv: 1.0 / side,
-            dims,
+            grid,
             start: Vec::new(),
             items: Vec::new(),
         };
-        let mut cells: Vec<Vec<u32>> = vec![Vec::new(); dims[0] * dims[1] * dims[2]];
+        let mut cells: Vec<Vec<u32>> = vec![Vec::new(); grid.cells()];
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let (a, b) = tri_box(tri);
-            let (ca, cb) = (g.cell_of(a), g.cell_of(b));
+            let (ca, cb) = (grid.cell_of(a), grid.cell_of(b));
             for z in ca[2]..=cb[2] {
                 for y in ca[1]..=cb[1] {
                     for x in ca[0]..=cb[0] {
-                        cells[g.index([x, y, z])].push(t as u32);
+                        cells[grid.index([x, y, z])].push(t as u32);
                     }
                 }
             }
@@ -71,33 +61,17 @@ impl TriangleGrid {
         g
     }
 
-    fn cell_of(&self, p: Vec3) -> [usize; 3] {
-        let r = (p - self.origin) * self.inv;
-        [0, 1, 2].map(|k| {
-            let c = r[k].floor();
-            if c.is_nan() || c < 0.0 {
-                0
-            } else {
-                (c as usize).min(self.dims[k] - 1)
-            }
-        })
-    }
-
-    fn index(&self, c: [usize; 3]) -> usize {
-        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
-    }
-
     /// Triangles whose cells overlap the box around a sphere, sorted, no duplicates.
     pub fn candidates(&self, c: Vec3, r: f64, out: &mut Vec<u32>) {
         out.clear();
         let (ca, cb) = (
-            self.cell_of(c - Vec3::splat(r)),
-            self.cell_of(c + Vec3::splat(r)),
+            self.grid.cell_of(c - Vec3::splat(r)),
+            self.grid.cell_of(c + Vec3::splat(r)),
         );
         for z in ca[2]..=cb[2] {
             for y in ca[1]..=cb[1] {
                 for x in ca[0]..=cb[0] {
-                    let i = self.index([x, y, z]);
+                    let i = self.grid.index([x, y, z]);
                     out.extend_from_slice(
                         &self.items[self.start[i] as usize..self.start[i + 1] as usize],
                     );

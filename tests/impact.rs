@@ -176,7 +176,7 @@ fn linear_spring_dashpot_restitution_and_duration() {
     }
 }
 
-/// Walton–Braun: e = √(k1/k2), t_c = (π/2)(√(m*/k1) + √(m*/k2)) (validation.md §3).
+/// Walton–Braun: e = √(k1/k2) (validation.md §3); dt = t_c/50 with t_c = (π/2)(√(m*/k1) + √(m*/k2)).
 #[test]
 fn walton_braun_restitution_and_duration() {
     let (r, rho, k1) = (0.005, 2500.0, 1e4);
@@ -192,9 +192,8 @@ fn walton_braun_restitution_and_duration() {
         let tc = 0.5 * std::f64::consts::PI * ((m_eff / k1).sqrt() + (m_eff / k2).sqrt());
         let got = impact(mats, l, r, 0.5, false, tc / 50.0);
         assert!((got.e - e).abs() / e < 2e-3, "e = {} vs {e}", got.e);
-        // the latched spring leaves contact at F = 0 with δ = δ0 > 0: measure from the
-        // overlap crossing only the loading start; compare the time of zero force instead
-        assert!(got.t_c.is_nan() || got.t_c > tc * 0.99);
+        // t_c is not checked here: the latched spring lets go at F = 0 with δ = δ0 > 0,
+        // so the overlap crossing measures contact plus free flight, not the force duration
     }
 }
 

@@ -114,6 +114,14 @@ impl CompareReport {
             self.horizon_rms_over_d,
             t.rms_over_d
         );
+        let at_horizon = self.rows.iter().find(|r| r.step == t.horizon_steps);
+        if at_horizon.is_some_and(|r| r.contacts[0] == 0) {
+            let _ = writeln!(
+                s,
+                "       (no grain–grain contact by step {}: this only checks free flight; start from a packed state to test contacts)",
+                t.horizon_steps
+            );
+        }
         let _ = writeln!(
             s,
             "  {} final packing fraction: relative difference {:.3}% (tolerance {:.1}%)",

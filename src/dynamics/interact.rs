@@ -143,13 +143,8 @@ pub fn evaluate_pair(
     dt: f64,
     correct: bool,
 ) -> PairForces {
-    let out = law.evaluate(&c.geo, &c.kin, state);
+    let (out, dj) = law_and_impulse(law, &c.geo, &c.kin, state, new, dt, correct);
     let n = c.kin.normal;
-    let dj = if correct {
-        edge_impulse(law, &out, &c.kin, new, dt)
-    } else {
-        0.0
-    };
     PairForces {
         force_i: out.force_on_i(n),
         torque_i: (c.arms.0 * n).cross(out.ft) + out.m_roll,
@@ -210,18 +205,34 @@ pub fn evaluate_wall(
     dt: f64,
     correct: bool,
 ) -> GrainForces {
-    let out = law.evaluate(&c.geo, &c.kin, state);
+    let (out, dj) = law_and_impulse(law, &c.geo, &c.kin, state, new, dt, correct);
     let n = c.kin.normal;
-    let dj = if correct {
-        edge_impulse(law, &out, &c.kin, new, dt)
-    } else {
-        0.0
-    };
     GrainForces {
         force: out.force_on_i(n),
         torque: (c.arm * n).cross(out.ft) + out.m_roll,
         impulse: -dj * n,
     }
+}
+
+/// The law's output for a contact and, if `correct`, its edge-impulse correction (N s).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn law_and_impulse(
+    law: &PairLaw,
+    geo: &PairGeometry,
+    kin: &Kinematics,
+    state: &mut ContactState,
+    new: bool,
+    dt: f64,
+    correct: bool,
+) -> (ContactOutput, f64) {
+    let out = law.evaluate(geo, kin, state);
+    let dj = if correct {
+        edge_impulse(law, &out, kin, new, dt)
+    } else {
+        0.0
+    };
+    (out, dj)
 }
 
 /// Impulse correction (N s, along the normal, > 0 repulsive) for a contact that starts

@@ -146,9 +146,9 @@ enum BenchCommand {
         /// Timed steps (in.bed: 4000).
         #[arg(long, default_value_t = 4000)]
         timed: u64,
-        /// Rapier steps timed on the settled bed (0: leave Rapier out).
-        #[arg(long, default_value_t = 200)]
-        rapier_steps: u64,
+        /// Backends to time (default: kernel and rapier).
+        #[arg(long, value_delimiter = ',')]
+        backend: Option<Vec<BackendArg>>,
         /// Do not run LIGGGHTS.
         #[arg(long)]
         no_liggghts: bool,
@@ -284,17 +284,19 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     in_bed,
                     settle,
                     timed,
-                    rapier_steps,
+                    backend,
                     no_liggghts,
                 },
         } => {
             let plan = mixdem::bench::SpeedPlan {
                 in_bed: (!no_liggghts).then_some(in_bed),
-                kernel_threads: threads.unwrap_or_else(|| vec![1, 2]),
+                backends: backend.map_or_else(
+                    || vec![BackendKind::Kernel, BackendKind::Rapier],
+                    |b| b.into_iter().map(BackendKind::from).collect(),
+                ),
+                threads: threads.unwrap_or_else(|| vec![1, 2]),
                 settle_steps: settle,
                 timed_steps: timed,
-                rapier_settle_steps: settle,
-                rapier_steps,
             };
             let rows = mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}"))
                 .map_err(anyhow::Error::msg)?;

@@ -13,7 +13,6 @@ mod common;
 use std::sync::Arc;
 
 use common::*;
-use mixdem::contact::ContactKey;
 use mixdem::geometry::mesh::TriMeshData;
 use mixdem::math::Vec3;
 use mixdem::model::*;
@@ -118,12 +117,8 @@ fn sim_on(floor: Option<Arc<TriMeshData>>, x: Vec3, v: Vec3, w: Vec3, gravity: V
 
 /// Which triangle of a mesh floor (wall 0) carries grain 0's contact now.
 fn contact_triangle(sim: &Simulation, n_tri: u32) -> Option<u32> {
-    (0..n_tri).find(|&t| {
-        sim.interactions
-            .history
-            .get(&ContactKey::wall(0, 0, t))
-            .is_some()
-    })
+    let features = sim.backend.wall_features(0);
+    (0..n_tri).find(|&t| features.contains(&(0, t)))
 }
 
 #[derive(Debug)]

@@ -1,6 +1,8 @@
-//! Backends: how contacts are found. The integrator and the contact laws are the same code
-//! for every backend, so comparing backends isolates contact detection.
+//! Backends: how contacts are found. The force loop (`engine`), the integrator and the
+//! contact laws are the same code for every backend, so comparing backends isolates
+//! contact detection.
 
+pub mod engine;
 pub mod kernel;
 pub mod rapier;
 
@@ -12,7 +14,7 @@ pub trait Backend {
     fn name(&self) -> &'static str;
 
     /// Evaluate all contact forces at the current positions `s.x` into `s.f` / `s.t`,
-    /// through `ia` (which holds the laws and histories).
+    /// through `ia` (which holds the laws).
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions);
 
     /// Run `f` on the backend's worker threads (the integrator's per-grain loops go
@@ -20,4 +22,8 @@ pub trait Backend {
     fn install(&self, f: &mut (dyn FnMut() + Send)) {
         f()
     }
+
+    /// The (wall, feature) keys of grain `i`'s wall contacts at the last evaluation
+    /// (feature: the triangle of a mesh, the part of a cylinder; 0 for a plane).
+    fn wall_features(&self, i: usize) -> Vec<(u32, u32)>;
 }

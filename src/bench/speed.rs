@@ -282,36 +282,33 @@ pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvErr
 pub struct SpeedPlan {
     /// `in.bed` for the LIGGGHTS row; None (or no liggghts on PATH) leaves it out.
     pub in_bed: Option<PathBuf>,
-    /// Kernel thread counts to time, one row each.
-    pub kernel_threads: Vec<usize>,
-    /// Kernel steps to settle before timing (in.bed: 4000).
+    /// Backends to time, each at every thread count.
+    pub backends: Vec<BackendKind>,
+    /// Thread counts to time, one row each per backend.
+    pub threads: Vec<usize>,
+    /// Steps to settle before timing (in.bed: 4000).
     pub settle_steps: u64,
-    /// Kernel steps timed (in.bed: 4000).
+    /// Steps timed (in.bed: 4000).
     pub timed_steps: u64,
-    /// Kernel steps that settle the bed for the Rapier sample.
-    pub rapier_settle_steps: u64,
-    /// Rapier steps timed on the settled bed; 0 leaves Rapier out.
-    pub rapier_steps: u64,
 }
 
 impl Default for SpeedPlan {
-    /// LIGGGHTS from `../shared/bench/liggghts/in.bed`, kernel 1 and 2 threads on 200 + 400
-    /// steps, 100 Rapier steps on a bed settled by 4000 kernel steps.
+    /// LIGGGHTS from `../shared/bench/liggghts/in.bed`, then the kernel and Rapier at 1
+    /// and 2 threads on in.bed's 4000 + 4000 steps.
     fn default() -> Self {
         SpeedPlan {
             in_bed: Some(PathBuf::from("../shared/bench/liggghts/in.bed")),
-            kernel_threads: vec![1, 2],
-            settle_steps: 200,
-            timed_steps: 400,
-            rapier_settle_steps: 4000,
-            rapier_steps: 100,
+            backends: vec![BackendKind::Kernel, BackendKind::Rapier],
+            threads: vec![1, 2],
+            settle_steps: 4000,
+            timed_steps: 4000,
         }
     }
 }
 
-/// Run `plan` back to back (LIGGGHTS first, then the kernel rows, then Rapier) and return
-/// the `speed.csv` rows, ratios against this run's LIGGGHTS figure. `log` gets one line
-/// per run and a note for each row left out. Errs only when LIGGGHTS ran and failed.
+/// Run `plan` back to back (LIGGGHTS first, then each backend at each thread count) and
+/// return the `speed.csv` rows, ratios against this run's LIGGGHTS figure. `log` gets one
+/// line per run and a note for each row left out. Errs only when LIGGGHTS ran and failed.
 pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<SpeedRow>, String> {
     let lig = match &plan.in_bed {
         None => None,
@@ -336,21 +333,15 @@ pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<
     let lig_us = lig.as_ref().map(|b| b.us_per_particle_step);
     let mut rows: Vec<SpeedRow> = lig.iter().map(SpeedRow::from_liggghts).collect();
     let (settle, timed) = (plan.settle_steps, plan.timed_steps);
-    for &threads in &plan.kernel_threads {
-        let r = run_bed(BackendKind::Kernel, Some(threads), settle, timed);
-        log(&format!(
-            "kernel {threads} thread(s), {settle} + {timed} steps: {r:?}"
-        ));
-        rows.push(SpeedRow::from_run(&r, lig_us));
-    }
-    if plan.rapier_steps > 0 {
-        let bed = settled(&bed_model(), plan.rapier_settle_steps);
-        let r = time_model(&bed, BackendKind::Rapier, None, 0, plan.rapier_steps);
-        log(&format!(
-            "rapier, {} steps on the bed settled by {} kernel steps: {r:?}",
-            plan.rapier_steps, plan.rapier_settle_steps
-        ));
-        rows.push(SpeedRow::from_run(&r, lig_us));
+    for &backend in &plan.backends {
+        for &threads in &plan.threads {
+            let r = run_bed(backend, Some(threads), settle, timed);
+            log(&format!(
+                "{} {threads} thread(s), {settle} + {timed} steps: {r:?}",
+                backend.name()
+            ));
+            rows.push(SpeedRow::from_run(&r, lig_us));
+        }
     }
     Ok(rows)
 }

@@ -1,9 +1,8 @@
 //! Tests of the bed benchmark, and the ignored measurement that writes `speed.csv`:
 //! `cargo test --release --lib bench::speed::tests::measure_bed_speed -- --ignored --nocapture`
-//! (environment: `MIXDEM_BENCH_SETTLE`/`MIXDEM_BENCH_TIMED` kernel steps, default 200/400;
-//! `MIXDEM_BENCH_RAPIER_SETTLE`/`MIXDEM_BENCH_RAPIER_STEPS`, default 4000 kernel steps to
-//! settle, then 100 Rapier steps, 0 skips Rapier; `MIXDEM_BENCH_THREADS`, default `1,2`
-//! (empty skips the kernel); `MIXDEM_BENCH_LIGGGHTS=0` skips LIGGGHTS;
+//! (environment: `MIXDEM_BENCH_SETTLE`/`MIXDEM_BENCH_TIMED` steps, default 200/400, on both
+//! backends; `MIXDEM_BENCH_THREADS`, default `1,2` (empty skips mixdem's rows);
+//! `MIXDEM_BENCH_LIGGGHTS=0` skips LIGGGHTS;
 //! `MIXDEM_IN_BED`, default `../shared/bench/liggghts/in.bed`; `MIXDEM_BENCH_CSV`, default
 //! `target/bench/speed.csv`).
 
@@ -138,14 +137,13 @@ fn measure_bed_speed() {
     );
     let plan = SpeedPlan {
         in_bed: (std::env::var("MIXDEM_BENCH_LIGGGHTS").as_deref() != Ok("0")).then_some(in_bed),
-        kernel_threads: threads
+        backends: vec![BackendKind::Kernel, BackendKind::Rapier],
+        threads: threads
             .split(',')
             .filter_map(|t| t.trim().parse().ok())
             .collect(),
         settle_steps: env_u64("MIXDEM_BENCH_SETTLE", 200),
         timed_steps: env_u64("MIXDEM_BENCH_TIMED", 400),
-        rapier_settle_steps: env_u64("MIXDEM_BENCH_RAPIER_SETTLE", 4000),
-        rapier_steps: env_u64("MIXDEM_BENCH_RAPIER_STEPS", 100),
     };
     let csv = std::env::var_os("MIXDEM_BENCH_CSV")
         .map_or_else(|| root.join("target/bench/speed.csv"), PathBuf::from);

@@ -16,7 +16,7 @@ pub mod pair;
 pub mod rolling;
 pub mod tangential;
 
-pub use history::{ContactKey, ContactState, ContactTable};
+pub use history::ContactState;
 pub use pair::{PairLaw, PairTable};
 
 use crate::math::Vec3;

@@ -1,16 +1,12 @@
 //! Force evaluation of one contact, given its geometry. Both backends call this; they
 //! differ only in how they find the contacts and where the contact histories live.
 //!
-//! The evaluation is split into pure functions (geometry → kinematics → law → forces on
-//! both bodies, [`grain_pair`], [`wall_contact`]), which a parallel backend calls from
-//! many threads, and [`Interactions`], which applies them one by one with the histories
-//! in a [`ContactTable`] (the Rapier backend).
+//! The evaluation is a chain of pure functions (geometry → kinematics → law → forces on
+//! both bodies: [`grain_pair`] / [`evaluate_pair`], [`wall_contact`] / [`evaluate_wall`]),
+//! which the engine calls from many threads with each contact's own history.
 
 use super::GrainState;
-use crate::contact::{
-    ContactKey, ContactOutput, ContactState, ContactTable, Kinematics, PairGeometry, PairLaw,
-    PairTable,
-};
+use crate::contact::{ContactOutput, ContactState, Kinematics, PairGeometry, PairLaw, PairTable};
 use crate::math::Vec3;
 
 /// Counters of one force evaluation.
@@ -266,13 +262,12 @@ fn edge_impulse(law: &PairLaw, out: &ContactOutput, k: &Kinematics, new: bool, d
     dj
 }
 
-/// The contact laws and histories of a world, applied one contact at a time.
+/// The contact laws of a world and the counters of its last force evaluation (the
+/// histories live with the backend's contact list).
 #[derive(Clone, Debug)]
 pub struct Interactions {
     /// Pair laws by material.
     pub laws: PairTable,
-    /// Per-contact histories (used by backends that keep them in a table).
-    pub history: ContactTable,
     /// Wall materials, by wall index.
     pub wall_material: Vec<u16>,
     /// Counters of the current evaluation.
@@ -282,74 +277,4 @@ pub struct Interactions {
     /// Apply the start/end-of-contact impulse correction (off for the initial
     /// evaluation, whose forces are not integrated across a step).
     pub correct_edges: bool,
-}
-
-impl Interactions {
-    /// Start a force evaluation: clear forces and counters.
-    pub fn begin(&mut self, s: &mut GrainState) {
-        s.f.iter_mut().for_each(|f| *f = Vec3::ZERO);
-        s.t.iter_mut().for_each(|t| *t = Vec3::ZERO);
-        s.impulse.iter_mut().for_each(|j| *j = Vec3::ZERO);
-        self.stats = StepStats::default();
-        self.history.begin_step();
-    }
-
-    /// Finish a force evaluation: drop the histories of contacts that ended.
-    pub fn end(&mut self) {
-        self.history.end_step();
-    }
-
-    /// Contact between grains `i` and `j` if they overlap.
-    #[inline]
-    pub fn grain_grain(&mut self, s: &mut GrainState, i: usize, j: usize) {
-        let Some(c) = grain_pair(s, i, j, self.dt) else {
-            return;
-        };
-        let law = self.laws.get(s.material[i], s.material[j]);
-        let (state, new) = self.history.touch(ContactKey::grains(i as u32, j as u32));
-        let p = evaluate_pair(&c, law, state, new, self.dt, self.correct_edges);
-        s.f[i] += p.force_i;
-        s.f[j] -= p.force_i;
-        s.t[i] += p.torque_i;
-        s.t[j] += p.torque_j;
-        s.impulse[i] += p.impulse_i;
-        s.impulse[j] -= p.impulse_i;
-        self.stats.grain_contacts += 1;
-        self.stats.max_overlap_over_d = self.stats.max_overlap_over_d.max(c.overlap_over_d);
-    }
-
-    /// Contact of grain `i` with a wall.
-    #[inline]
-    pub fn grain_wall(&mut self, s: &mut GrainState, i: usize, c: &WallContact) {
-        self.grain_wall_inherit(s, i, c, &[]);
-    }
-
-    /// Contact of grain `i` with a wall feature that may inherit the history of the same
-    /// grain's contact with one of the features `neighbours` of the same wall (adjacent
-    /// triangles of a mesh).
-    #[inline]
-    pub fn grain_wall_inherit(
-        &mut self,
-        s: &mut GrainState,
-        i: usize,
-        c: &WallContact,
-        neighbours: &[u32],
-    ) {
-        let w = wall_contact(s, i, c, self.dt);
-        let law = self.laws.get(s.material[i], self.wall_material[c.wall]);
-        let key = ContactKey::wall(i as u32, c.wall as u32, c.sub);
-        let preds = neighbours
-            .iter()
-            .map(|&t| ContactKey::wall(i as u32, c.wall as u32, t));
-        let (state, new) = self.history.touch_or_inherit(key, preds);
-        let g = evaluate_wall(&w, law, state, new, self.dt, self.correct_edges);
-        s.f[i] += g.force;
-        s.t[i] += g.torque;
-        s.impulse[i] += g.impulse;
-        self.stats.wall_contacts += 1;
-        self.stats.max_overlap_over_d = self
-            .stats
-            .max_overlap_over_d
-            .max(c.overlap / (2.0 * s.radius[i]));
-    }
 }

@@ -1,7 +1,8 @@
 //! Building small models in code.
 
-use crate::backend::kernel::{KernelBackend, KernelOptions};
-use crate::backend::rapier::RapierBackend;
+use crate::backend::engine::EngineOptions;
+use crate::backend::kernel::kernel_backend;
+use crate::backend::rapier::rapier_backend;
 use crate::math::{Rng, Vec3};
 use crate::model::*;
 use crate::run::{BackendKind, Simulation};
@@ -98,7 +99,7 @@ pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
     }
 }
 
-/// A simulation of the model on `backend` at time step dt (kernel: `threads`, `skin_m`).
+/// A simulation of the model on `backend` at time step dt, `threads` and list skin `skin_m`.
 pub fn sim(
     m: &Model,
     backend: BackendKind,
@@ -106,13 +107,10 @@ pub fn sim(
     threads: Option<usize>,
     skin_m: Option<f64>,
 ) -> Simulation {
+    let opts = EngineOptions { threads, skin_m };
     match backend {
-        BackendKind::Rapier => Simulation::new(m, Box::new(RapierBackend::new(m)), dt),
-        BackendKind::Kernel => Simulation::new(
-            m,
-            Box::new(KernelBackend::new(m, KernelOptions { threads, skin_m })),
-            dt,
-        ),
+        BackendKind::Rapier => Simulation::new(m, Box::new(rapier_backend(m, opts)), dt),
+        BackendKind::Kernel => Simulation::new(m, Box::new(kernel_backend(m, opts)), dt),
     }
 }
 

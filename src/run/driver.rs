@@ -9,8 +9,9 @@ use super::Simulation;
 use super::guard::{self, Instability};
 use super::timestep::{self, TimeStep, UnstableTimeStep};
 use crate::backend::Backend;
-use crate::backend::kernel::{KernelBackend, KernelOptions};
-use crate::backend::rapier::RapierBackend;
+use crate::backend::engine::EngineOptions;
+use crate::backend::kernel::kernel_backend;
+use crate::backend::rapier::rapier_backend;
 use crate::contact::PairTable;
 use crate::model::Model;
 use crate::output::{OutputError, SummaryRow, SummaryWriter, write_atomic, write_particles};
@@ -22,6 +23,16 @@ pub enum BackendKind {
     Rapier,
     /// The in-house reference kernel (cell list + Verlet skin, rayon).
     Kernel,
+}
+
+impl BackendKind {
+    /// The name used in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendKind::Rapier => "rapier",
+            BackendKind::Kernel => "kernel",
+        }
+    }
 }
 
 /// How to run.
@@ -39,7 +50,7 @@ pub struct RunOptions {
     pub progress: bool,
     /// The scenario file, recorded in run.json.
     pub scenario_path: Option<PathBuf>,
-    /// Worker threads of the kernel backend (None: all cores).
+    /// Worker threads (None: all cores).
     pub threads: Option<usize>,
 }
 
@@ -77,15 +88,13 @@ pub struct RunReport {
 
 /// The backend of `kind` for `model`.
 pub fn make_backend(kind: BackendKind, model: &Model, threads: Option<usize>) -> Box<dyn Backend> {
+    let opts = EngineOptions {
+        threads,
+        skin_m: None,
+    };
     match kind {
-        BackendKind::Rapier => Box::new(RapierBackend::new(model)),
-        BackendKind::Kernel => Box::new(KernelBackend::new(
-            model,
-            KernelOptions {
-                threads,
-                skin_m: None,
-            },
-        )),
+        BackendKind::Rapier => Box::new(rapier_backend(model, opts)),
+        BackendKind::Kernel => Box::new(kernel_backend(model, opts)),
     }
 }
 

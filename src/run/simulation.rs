@@ -1,7 +1,7 @@
 //! A simulation: state, laws, integrator and a backend, stepped together.
 
 use crate::backend::Backend;
-use crate::contact::{ContactTable, PairTable};
+use crate::contact::PairTable;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::model::Model;
 
@@ -22,7 +22,6 @@ impl Simulation {
     pub fn new(model: &Model, backend: Box<dyn Backend>, dt: f64) -> Self {
         let interactions = Interactions {
             laws: PairTable::new(model),
-            history: ContactTable::default(),
             wall_material: model.walls.iter().map(|w| w.material).collect(),
             stats: StepStats::default(),
             dt,

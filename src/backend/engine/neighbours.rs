@@ -1,12 +1,13 @@
 //! The Verlet neighbour list of grain pairs, with their contact histories.
 //!
-//! Every pair (i < j) closer than r_i + r_j + skin is an entry, sorted by (i, j); an
+//! Every pair (i < j) closer than r_i + r_j + skin is an entry, sorted by (i, j) (the
+//! candidates come from the backend's [`Search`], so both backends list the same pairs); an
 //! entry carries the pair's contact state, so histories need no hash table. The list is
 //! rebuilt when some grain has moved more than half the skin since the last build (then no
 //! pair outside the list can have come into contact); a rebuild carries the states of the
 //! pairs that stay listed.
 
-use super::cells::CellGrid;
+use super::Search;
 use super::chunked::CrossOut;
 use crate::contact::ContactState;
 use crate::dynamics::GrainState;
@@ -21,8 +22,6 @@ pub struct Entry {
     pub j: u32,
     /// In contact at the last evaluation.
     pub active: bool,
-    /// Largest overlap over d of this pair at the last evaluation (0 if apart).
-    pub overlap_over_d: f64,
     /// Contact history.
     pub state: ContactState,
 }
@@ -58,13 +57,13 @@ impl NeighbourList {
         }
     }
 
-    /// Rebuild if needed (checked on the current rayon pool if `parallel`); returns true
-    /// if it did.
-    pub fn update(&mut self, s: &GrainState, parallel: bool) -> bool {
+    /// Whether some grain moved more than half the skin since the last build (checked on
+    /// the current rayon pool if `parallel`); then no pair outside the list can touch.
+    pub fn stale(&self, s: &GrainState, parallel: bool) -> bool {
         use rayon::prelude::*;
         let limit = 0.25 * self.skin * self.skin;
         let moved = |(x, r): (&Vec3, &Vec3)| (*x - *r).length_squared() > limit;
-        let stale = self.x_ref.len() != s.len()
+        self.x_ref.len() != s.len()
             || if parallel {
                 s.x.par_iter()
                     .zip(self.x_ref.par_iter())
@@ -72,35 +71,57 @@ impl NeighbourList {
                     .any(moved)
             } else {
                 s.x.iter().zip(&self.x_ref).any(moved)
-            };
-        if stale {
-            self.rebuild(s);
-        }
-        stale
+            }
     }
 
-    fn rebuild(&mut self, s: &GrainState) {
+    /// Heap bytes held (for memory reports).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.entries.capacity() * size_of::<Entry>()
+            + self.out.capacity() * size_of::<CrossOut>()
+            + (self.own.capacity() + self.rev_start.capacity() + self.rev.capacity()) * 4
+            + self.x_ref.capacity() * size_of::<Vec3>()
+    }
+
+    /// Rebuild from the candidates of `search`: keep the pairs closer than
+    /// r_i + r_j + skin, sort them by (i, j) and carry the histories of the pairs that
+    /// stay listed.
+    pub fn rebuild<S: Search>(&mut self, s: &GrainState, search: &mut S) {
         let n = s.len();
-        let r_max = s.radius.iter().copied().fold(0.0, f64::max);
-        let grid = CellGrid::build(&s.x, 2.0 * r_max + self.skin);
+        let mut cand = Vec::with_capacity(self.entries.len() + n);
+        search.grain_pairs(s, self.skin, &mut cand);
+        let skin = self.skin;
+        for p in cand.iter_mut() {
+            if p[0] > p[1] {
+                p.swap(0, 1);
+            }
+        }
+        cand.retain(|&[i, j]| {
+            let (i, j) = (i as usize, j as usize);
+            let cut = s.radius[i] + s.radius[j] + skin;
+            i < j && j < n && (s.x[j] - s.x[i]).length_squared() < cut * cut
+        });
+        // counting sort by first grain, then each grain's partners in order
+        let mut own = vec![0u32; n + 1];
+        for &[i, _] in &cand {
+            own[i as usize + 1] += 1;
+        }
+        for i in 0..n {
+            own[i + 1] += own[i];
+        }
+        let mut partners = vec![0u32; cand.len()];
+        let mut fill = own.clone();
+        for &[i, j] in &cand {
+            partners[fill[i as usize] as usize] = j;
+            fill[i as usize] += 1;
+        }
+        drop(cand);
+        drop(fill);
         let old = std::mem::take(&mut self.entries);
         let old_own = std::mem::take(&mut self.own);
-        let mut entries = Vec::with_capacity(old.len().max(8 * n));
-        let mut own = Vec::with_capacity(n + 1);
-        let mut near: Vec<u32> = Vec::new();
+        let mut entries = Vec::with_capacity(partners.len());
         for i in 0..n {
-            own.push(entries.len() as u32);
-            near.clear();
-            let (xi, ri) = (s.x[i], s.radius[i]);
-            grid.for_each_near(xi, |j| {
-                let j = j as usize;
-                if j > i {
-                    let cut = ri + s.radius[j] + self.skin;
-                    if (s.x[j] - xi).length_squared() < cut * cut {
-                        near.push(j as u32);
-                    }
-                }
-            });
+            let near = &mut partners[own[i] as usize..own[i + 1] as usize];
             near.sort_unstable();
             // carry histories: merge with the old entries of i (both sorted by j)
             let olds: &[Entry] = if i + 1 < old_own.len() {
@@ -109,7 +130,11 @@ impl NeighbourList {
                 &[]
             };
             let mut k = 0;
-            for &j in &near {
+            for (m, &j) in near.iter().enumerate() {
+                // a pair reported twice keeps one entry
+                if m > 0 && near[m - 1] == j {
+                    continue;
+                }
                 while k < olds.len() && olds[k].j < j {
                     k += 1;
                 }
@@ -125,7 +150,16 @@ impl NeighbourList {
                 entries.push(e);
             }
         }
-        own.push(entries.len() as u32);
+        drop(old);
+        drop(partners);
+        // offsets again: duplicates may have been dropped
+        let mut own = vec![0u32; n + 1];
+        for e in &entries {
+            own[e.i as usize + 1] += 1;
+        }
+        for i in 0..n {
+            own[i + 1] += own[i];
+        }
         // reverse index by second grain (counting sort keeps entry order)
         let mut rev_start = vec![0u32; n + 1];
         for e in &entries {
@@ -140,12 +174,14 @@ impl NeighbourList {
             rev[fill[e.j as usize] as usize] = k as u32;
             fill[e.j as usize] += 1;
         }
-        self.out = vec![CrossOut::default(); entries.len()];
+        // the chunked path sizes its outputs itself; a one-thread run never needs them
+        self.out = Vec::new();
         self.entries = entries;
         self.own = own;
         self.rev_start = rev_start;
         self.rev = rev;
-        self.x_ref = s.x.clone();
+        self.x_ref.clear();
+        self.x_ref.extend_from_slice(&s.x);
         self.builds += 1;
     }
 }

@@ -29,7 +29,8 @@ pub struct CrossOut {
     pub forces: PairForces,
 }
 
-/// Evaluate one listed pair; updates its entry and returns its forces if touching.
+/// Evaluate one listed pair; updates its entry and returns its forces and overlap over d
+/// if touching.
 #[inline]
 pub(super) fn eval_entry(
     s: &GrainState,
@@ -37,21 +38,19 @@ pub(super) fn eval_entry(
     laws: &PairTable,
     dt: f64,
     correct: bool,
-) -> Option<PairForces> {
+) -> Option<(PairForces, f64)> {
     let (i, j) = (e.i as usize, e.j as usize);
     match grain_pair(s, i, j, dt) {
         Some(c) => {
             let law = laws.get(s.material[i], s.material[j]);
             let p = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
             e.active = true;
-            e.overlap_over_d = c.overlap_over_d;
-            Some(p)
+            Some((p, c.overlap_over_d))
         }
         None => {
             if e.active {
                 e.active = false;
                 e.state = ContactState::default();
-                e.overlap_over_d = 0.0;
             }
             None
         }
@@ -105,6 +104,9 @@ pub(super) fn pairs_chunked(
     correct: bool,
     n_chunks: usize,
 ) -> StepStats {
+    if list.out.len() != list.entries.len() {
+        list.out = vec![CrossOut::default(); list.entries.len()];
+    }
     let bounds = chunk_bounds(&list.own, n_chunks);
     let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
     let cuts_e: Vec<usize> = cuts_g.iter().map(|&g| list.own[g] as usize).collect();
@@ -127,13 +129,13 @@ pub(super) fn pairs_chunked(
             for (e, o) in es.iter_mut().zip(os.iter_mut()) {
                 if e.j as usize >= g_hi {
                     match eval_entry(s, e, laws, dt, correct) {
-                        Some(p) => {
+                        Some((p, ov)) => {
                             *o = CrossOut {
                                 active: true,
                                 forces: p,
                             };
                             st.grain_contacts += 1;
-                            st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
+                            st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
                         }
                         None => o.active = false,
                     }
@@ -179,7 +181,7 @@ pub(super) fn pairs_chunked(
                         tc[i] += o.torque_i;
                         ic[i] += o.impulse_i;
                     }
-                } else if let Some(p) = eval_entry(s, e, laws, dt, correct) {
+                } else if let Some((p, ov)) = eval_entry(s, e, laws, dt, correct) {
                     let j = j - g_lo;
                     fc[i] += p.force_i;
                     fc[j] -= p.force_i;
@@ -188,7 +190,7 @@ pub(super) fn pairs_chunked(
                     ic[i] += p.impulse_i;
                     ic[j] -= p.impulse_i;
                     st.grain_contacts += 1;
-                    st.max_overlap_over_d = st.max_overlap_over_d.max(e.overlap_over_d);
+                    st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
                 }
             }
             st

@@ -1,9 +1,11 @@
-//! Walls in the kernel: planes, cylinders and triangle meshes, each grain's wall contacts
-//! with their histories kept beside the grain.
+//! Walls in the engine: planes, cylinders and triangle meshes (whose candidate triangles
+//! come from the backend's search), each near grain's wall contacts with their histories.
 
 use std::sync::Arc;
 
-use super::cells::GridIndex;
+use rayon::prelude::*;
+
+use super::Search;
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::{
     GrainForces, GrainState, StepStats, WallContact, evaluate_wall, wall_contact,
@@ -14,77 +16,8 @@ use crate::geometry::walls::{AnalyticContact, Cylinder, plane_contact};
 use crate::math::Vec3;
 use crate::model::{Model, WallShape};
 
-/// A static uniform grid of triangles (by their bounding boxes) for candidate searches.
-#[derive(Clone, Debug)]
-pub struct TriangleGrid {
-    grid: GridIndex,
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl TriangleGrid {
-    /// Bin the triangles of `mesh` into cells of side about `cell`.
-    pub fn new(mesh: &TriMeshData, cell: f64) -> Self {
-        let tri_box = |t: &[u32; 3]| {
-            let p = t.map(|v| mesh.vertices[v as usize]);
-            (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]))
-        };
-        let (mut lo, mut hi) = (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY));
-        for t in &mesh.triangles {
-            let (a, b) = tri_box(t);
-            lo = lo.min(a);
-            hi = hi.max(b);
-        }
-        let grid = GridIndex::fit(lo, hi, cell, 64 * mesh.triangles.len() + 64);
-        let mut g = TriangleGrid {
-            grid,
-            start: Vec::new(),
-            items: Vec::new(),
-        };
-        let mut cells: Vec<Vec<u32>> = vec![Vec::new(); grid.cells()];
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            let (a, b) = tri_box(tri);
-            let (ca, cb) = (grid.cell_of(a), grid.cell_of(b));
-            for z in ca[2]..=cb[2] {
-                for y in ca[1]..=cb[1] {
-                    for x in ca[0]..=cb[0] {
-                        cells[grid.index([x, y, z])].push(t as u32);
-                    }
-                }
-            }
-        }
-        g.start.push(0);
-        for c in cells {
-            g.items.extend(c);
-            g.start.push(g.items.len() as u32);
-        }
-        g
-    }
-
-    /// Triangles whose cells overlap the box around a sphere, sorted, no duplicates.
-    pub fn candidates(&self, c: Vec3, r: f64, out: &mut Vec<u32>) {
-        out.clear();
-        let (ca, cb) = (
-            self.grid.cell_of(c - Vec3::splat(r)),
-            self.grid.cell_of(c + Vec3::splat(r)),
-        );
-        for z in ca[2]..=cb[2] {
-            for y in ca[1]..=cb[1] {
-                for x in ca[0]..=cb[0] {
-                    let i = self.grid.index([x, y, z]);
-                    out.extend_from_slice(
-                        &self.items[self.start[i] as usize..self.start[i + 1] as usize],
-                    );
-                }
-            }
-        }
-        out.sort_unstable();
-        out.dedup();
-    }
-}
-
-/// A wall as the kernel evaluates it.
-pub enum KernelWall {
+/// A wall as the engine evaluates it.
+pub enum AnalyticWall {
     /// Plane through `point` with unit `normal` to the grains' side.
     Plane {
         /// A point of the plane.
@@ -94,89 +27,147 @@ pub enum KernelWall {
     },
     /// Analytic cylinder.
     Cylinder(Cylinder),
-    /// Triangle mesh with its topology and candidate grid.
+    /// Triangle mesh with its topology; its candidate triangles come from the search.
     Mesh {
         /// Triangles.
         mesh: Arc<TriMeshData>,
         /// Adjacency.
         topo: MeshTopology,
-        /// Candidate grid.
-        grid: TriangleGrid,
     },
 }
 
-/// Build the kernel walls of a model.
-pub fn build_walls(model: &Model) -> Vec<KernelWall> {
-    let r_max = model.grains.radius.iter().copied().fold(0.0, f64::max);
+/// The walls of a model as the engine evaluates them.
+pub fn analytic_walls(model: &Model) -> Vec<AnalyticWall> {
     model
         .walls
         .iter()
         .map(|w| match &w.shape {
-            WallShape::Plane { point, normal } => KernelWall::Plane {
+            WallShape::Plane { point, normal } => AnalyticWall::Plane {
                 point: *point,
                 normal: *normal,
             },
             WallShape::Cylinder { .. } => {
-                KernelWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
+                AnalyticWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
             }
-            WallShape::Mesh { mesh, .. } => KernelWall::Mesh {
+            WallShape::Mesh { mesh, .. } => AnalyticWall::Mesh {
                 mesh: mesh.clone(),
                 topo: MeshTopology::new(mesh),
-                grid: TriangleGrid::new(mesh, 4.0 * r_max.max(1e-6)),
             },
         })
         .collect()
 }
 
-/// For every grain, the walls within its radius plus `skin` (CSR: `start[i]..start[i+1]`
-/// indexes `walls`). Rebuilt with the neighbour list: until the next rebuild no grain
-/// moves more than half the skin, so no other wall can come into contact.
+/// The grains within the skin of some wall, with those walls and their wall-contact
+/// histories. Rebuilt with the neighbour list: until the next rebuild no grain moves more
+/// than half the skin, so no other grain or wall can come into contact. Grains far from
+/// every wall (the inside of a bed) cost nothing in the wall pass.
 #[derive(Clone, Debug, Default)]
 pub struct NearWalls {
-    /// Offsets per grain.
-    pub start: Vec<u32>,
+    /// The grains near a wall, increasing.
+    pub grains: Vec<u32>,
+    /// `start[k]..start[k+1]` indexes `walls` for `grains[k]`.
+    start: Vec<u32>,
     /// Wall indices.
-    pub walls: Vec<u16>,
+    walls: Vec<u16>,
+    /// Wall-contact histories, by position in `grains`.
+    slots: Vec<Vec<WallSlot>>,
 }
 
 impl NearWalls {
-    /// Build for the current positions.
-    pub fn build(walls: &[KernelWall], s: &GrainState, skin: f64) -> Self {
-        let mut near = NearWalls {
-            start: Vec::with_capacity(s.len() + 1),
-            walls: Vec::new(),
-        };
-        let mut tmp = Vec::new();
-        let mut tris = Vec::new();
+    /// Rebuild for the current positions, carrying the histories of grains that stay near.
+    pub fn rebuild<S: Search>(
+        &mut self,
+        walls: &[AnalyticWall],
+        search: &S,
+        s: &GrainState,
+        skin: f64,
+    ) {
+        if walls.is_empty() {
+            return;
+        }
+        let old_grains = std::mem::take(&mut self.grains);
+        let mut old_slots = std::mem::take(&mut self.slots);
+        self.start.clear();
+        self.walls.clear();
+        let (mut tmp, mut tris) = (Vec::new(), Vec::new());
+        let mut k_old = 0;
         for i in 0..s.len() {
-            near.start.push(near.walls.len() as u32);
+            let first = self.walls.len();
             let (c, reach) = (s.x[i], s.radius[i] + skin);
             for (w, wall) in walls.iter().enumerate() {
                 let close = match wall {
-                    KernelWall::Plane { point, normal } => (c - *point).dot(*normal) < reach,
-                    KernelWall::Cylinder(cyl) => {
+                    AnalyticWall::Plane { point, normal } => (c - *point).dot(*normal) < reach,
+                    AnalyticWall::Cylinder(cyl) => {
                         tmp.clear();
                         cyl.contacts(c, reach, &mut tmp);
                         !tmp.is_empty()
                     }
-                    KernelWall::Mesh { grid, .. } => {
-                        grid.candidates(c, reach, &mut tris);
-                        !tris.is_empty()
-                    }
+                    AnalyticWall::Mesh { .. } => search.near_mesh(w, i, c, reach, &mut tris),
                 };
                 if close {
-                    near.walls.push(w as u16);
+                    self.walls.push(w as u16);
                 }
             }
+            while k_old < old_grains.len() && (old_grains[k_old] as usize) < i {
+                k_old += 1;
+            }
+            if self.walls.len() > first {
+                self.start.push(first as u32);
+                self.grains.push(i as u32);
+                let carried = (k_old < old_grains.len() && old_grains[k_old] as usize == i)
+                    .then(|| std::mem::take(&mut old_slots[k_old]));
+                self.slots.push(carried.unwrap_or_default());
+            }
         }
-        near.start.push(near.walls.len() as u32);
-        near
+        self.start.push(self.walls.len() as u32);
     }
 
-    /// The walls near grain i.
+    /// The walls near the `k`-th near grain and its histories.
     #[inline]
-    pub fn of(&self, i: usize) -> &[u16] {
-        &self.walls[self.start[i] as usize..self.start[i + 1] as usize]
+    pub fn parts(&mut self, k: usize) -> (&[u16], &mut Vec<WallSlot>) {
+        let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
+        (&self.walls[a..b], &mut self.slots[k])
+    }
+
+    /// Wall contacts of every near grain into `out` (by position in `grains`), on the
+    /// current rayon pool.
+    pub fn par_eval<S: Search>(
+        &mut self,
+        pass: &WallPass<'_, S>,
+        s: &GrainState,
+        out: &mut Vec<(GrainForces, StepStats)>,
+    ) {
+        let (grains, start, walls) = (&self.grains, &self.start, &self.walls);
+        self.slots
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(64)
+            .map_init(Scratch::default, |scr, (k, sl)| {
+                let near = &walls[start[k] as usize..start[k + 1] as usize];
+                pass.grain(s, grains[k] as usize, near, sl, scr)
+            })
+            .collect_into_vec(out);
+    }
+
+    /// The (wall, feature) keys of grain `i`'s wall contacts at the last evaluation.
+    pub fn features(&self, i: usize) -> Vec<(u32, u32)> {
+        match self.grains.binary_search(&(i as u32)) {
+            Ok(k) => self.slots[k].iter().map(|sl| (sl.wall, sl.sub)).collect(),
+            Err(_) => Vec::new(),
+        }
+    }
+
+    /// Heap bytes held (for memory reports).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        (self.grains.capacity() + self.start.capacity()) * 4
+            + self.walls.capacity() * 2
+            + self.slots.capacity() * size_of::<Vec<WallSlot>>()
+            + self
+                .slots
+                .iter()
+                .map(|v| v.capacity() * size_of::<WallSlot>())
+                .sum::<usize>()
     }
 }
 
@@ -199,9 +190,11 @@ pub struct Scratch {
 }
 
 /// Settings of a wall evaluation.
-pub struct WallPass<'a> {
+pub struct WallPass<'a, S> {
     /// Walls.
-    pub walls: &'a [KernelWall],
+    pub walls: &'a [AnalyticWall],
+    /// The search that gives a mesh's candidate triangles.
+    pub search: &'a S,
     /// Wall materials.
     pub wall_material: &'a [u16],
     /// Laws.
@@ -214,7 +207,7 @@ pub struct WallPass<'a> {
     pub step: u64,
 }
 
-impl WallPass<'_> {
+impl<S: Search> WallPass<'_, S> {
     /// All wall contacts of grain `i`; updates its slots and drops the ended ones.
     pub fn grain(
         &self,
@@ -234,12 +227,12 @@ impl WallPass<'_> {
         for &w in near {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
             match wall {
-                KernelWall::Plane { point, normal } => {
+                AnalyticWall::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(c, r, *point, *normal) {
                         self.one(s, i, w, &pc, Vec3::ZERO, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                KernelWall::Cylinder(cyl) => {
+                AnalyticWall::Cylinder(cyl) => {
                     scr.analytic.clear();
                     cyl.contacts(c, r, &mut scr.analytic);
                     for pc in &scr.analytic {
@@ -247,8 +240,8 @@ impl WallPass<'_> {
                         self.one(s, i, w, pc, v, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                KernelWall::Mesh { mesh, topo, grid } => {
-                    grid.candidates(c, r, &mut scr.tris);
+                AnalyticWall::Mesh { mesh, topo } => {
+                    self.search.triangles(w, c, r, &mut scr.tris);
                     scr.mesh.clear();
                     sphere_mesh_contacts(c, r, mesh, topo, &scr.tris, &mut scr.mesh);
                     for mc in &scr.mesh {

@@ -1,0 +1,289 @@
+//! The soft-sphere force loop both backends share: a Verlet list of grain pairs with their
+//! histories, each grain's wall contacts, and the rayon-parallel evaluation.
+//!
+//! A backend is this engine with a [`Search`]: the part that finds which grains may touch
+//! which (the reference kernel's linked cells, or Rapier's BVH broad phase) and which
+//! triangles of a mesh may touch a sphere. Everything after that (the list's skin and
+//! rebuild rule, the contact laws, the summation order) is this one code, so comparing
+//! the backends isolates contact detection.
+//!
+//! The force loop runs on rayon: each listed pair is evaluated independently into its own
+//! entry (which also holds its history), each grain's wall contacts into its own slot, and
+//! each grain then sums its entries in a fixed order. No floating-point sum depends on how
+//! the work was split, so results are bit-identical for any number of threads.
+
+mod chunked;
+mod neighbours;
+mod walls;
+
+pub use neighbours::NeighbourList;
+pub use walls::{AnalyticWall, NearWalls, analytic_walls};
+
+use rayon::prelude::*;
+
+use crate::backend::Backend;
+use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats};
+use crate::math::Vec3;
+use crate::model::Model;
+use walls::{Scratch, WallPass};
+
+/// How a backend finds candidate contacts.
+pub trait Search: Send + Sync {
+    /// Short name used in outputs (`rapier`, `kernel`).
+    fn name(&self) -> &'static str;
+
+    /// Append every grain pair `[i, j]`, i < j, whose centres are closer than
+    /// r_i + r_j + `skin` at the positions `s.x`, each once. Extra pairs are allowed (the
+    /// engine drops them by distance).
+    fn grain_pairs(&mut self, s: &GrainState, skin: f64, out: &mut Vec<[u32; 2]>);
+
+    /// Whether grain `i`, whose sphere grown by the skin is (`c`, `reach`), may touch mesh
+    /// wall `w`. Called after [`Self::grain_pairs`] for the same positions.
+    fn near_mesh(&self, w: usize, i: usize, c: Vec3, reach: f64, tris: &mut Vec<u32>) -> bool {
+        let _ = i;
+        self.triangles(w, c, reach, tris);
+        !tris.is_empty()
+    }
+
+    /// Into `out`: the triangles of mesh wall `w` whose bounding boxes meet the box
+    /// around the sphere (`c`, `r`), sorted, without duplicates.
+    fn triangles(&self, w: usize, c: Vec3, r: f64, out: &mut Vec<u32>);
+}
+
+/// Settings of the engine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EngineOptions {
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Neighbour-list skin (m); None: [`default_skin`].
+    pub skin_m: Option<f64>,
+}
+
+/// Default skin: 0.2 × the largest grain diameter. A thicker skin lists more pairs that
+/// are not touching; a thinner one rebuilds more often (every ~skin/(2 v dt) steps).
+pub fn default_skin(model: &Model) -> f64 {
+    0.4 * model.grains.radius.iter().copied().fold(0.0, f64::max)
+}
+
+/// A backend: the shared force loop over the candidates of a [`Search`].
+pub struct Engine<S: Search> {
+    search: S,
+    list: NeighbourList,
+    walls: Vec<AnalyticWall>,
+    near: NearWalls,
+    pool: rayon::ThreadPool,
+    step: u64,
+    scratch: Scratch,
+    wall_out: Vec<(GrainForces, StepStats)>,
+}
+
+impl<S: Search> Engine<S> {
+    /// The engine for `model` over `search`.
+    pub fn new(model: &Model, search: S, opts: EngineOptions) -> Self {
+        let mut pool = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = opts.threads {
+            pool = pool.num_threads(n.max(1));
+        }
+        Engine {
+            search,
+            list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
+            walls: analytic_walls(model),
+            near: NearWalls::default(),
+            // building a pool fails only if the OS refuses threads; fall back to one thread
+            pool: pool.build().unwrap_or_else(|_| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .expect("one thread")
+            }),
+            step: 0,
+            scratch: Scratch::default(),
+            wall_out: Vec::new(),
+        }
+    }
+
+    /// The contact search.
+    pub fn search(&self) -> &S {
+        &self.search
+    }
+
+    /// Threads in use.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    /// Neighbour-list builds so far.
+    pub fn list_builds(&self) -> u64 {
+        self.list.builds
+    }
+
+    /// Listed pairs.
+    pub fn listed_pairs(&self) -> usize {
+        self.list.entries.len()
+    }
+
+    /// Heap bytes held by the neighbour list, the wall contacts and the search's own
+    /// structures the engine knows of (for memory reports).
+    pub fn heap_bytes(&self) -> usize {
+        self.list.heap_bytes() + self.near.heap_bytes()
+    }
+}
+
+impl<S: Search> Backend for Engine<S> {
+    fn name(&self) -> &'static str {
+        self.search.name()
+    }
+
+    fn install(&self, f: &mut (dyn FnMut() + Send)) {
+        self.pool.install(f)
+    }
+
+    fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        self.step += 1;
+        if self.threads() == 1 {
+            self.forces_serial(s, ia);
+        } else {
+            self.forces_parallel(s, ia);
+        }
+    }
+
+    fn wall_features(&self, i: usize) -> Vec<(u32, u32)> {
+        self.near.features(i)
+    }
+}
+
+impl<S: Search> Engine<S> {
+    fn wall_pass<'a>(&'a self, ia: &'a Interactions) -> WallPass<'a, S> {
+        WallPass {
+            walls: &self.walls,
+            search: &self.search,
+            wall_material: &ia.wall_material,
+            laws: &ia.laws,
+            dt: ia.dt,
+            correct: ia.correct_edges,
+            step: self.step,
+        }
+    }
+
+    /// One thread: each pair's forces are added to both grains as it is evaluated. For
+    /// every grain this adds the same terms in the same order as the parallel gather
+    /// (its wall force, then the pairs where it is second, then its own), so the results
+    /// are bit-identical; it only saves the per-pair output array and the second pass.
+    fn forces_serial(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        refresh(
+            &mut self.list,
+            &mut self.near,
+            &self.walls,
+            &mut self.search,
+            s,
+            false,
+        );
+        zero(&mut s.f);
+        zero(&mut s.t);
+        zero(&mut s.impulse);
+        let mut stats = StepStats::default();
+        let mut near = std::mem::take(&mut self.near);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        {
+            let pass = self.wall_pass(ia);
+            for k in 0..near.grains.len() {
+                let i = near.grains[k] as usize;
+                let (walls, slots) = near.parts(k);
+                let (g, st) = pass.grain(s, i, walls, slots, &mut scratch);
+                s.f[i] = g.force;
+                s.t[i] = g.torque;
+                s.impulse[i] = g.impulse;
+                stats = stats.merge(st);
+            }
+        }
+        self.near = near;
+        self.scratch = scratch;
+        for e in self.list.entries.iter_mut() {
+            if let Some((p, o)) = chunked::eval_entry(s, e, laws, dt, correct) {
+                let (i, j) = (e.i as usize, e.j as usize);
+                s.f[i] += p.force_i;
+                s.f[j] -= p.force_i;
+                s.t[i] += p.torque_i;
+                s.t[j] += p.torque_j;
+                s.impulse[i] += p.impulse_i;
+                s.impulse[j] -= p.impulse_i;
+                stats.grain_contacts += 1;
+                stats.max_overlap_over_d = stats.max_overlap_over_d.max(o);
+            }
+        }
+        ia.stats = stats;
+    }
+
+    /// Several threads: walls per grain, then the pairs in grain chunks (`chunked.rs`);
+    /// bit-identical to [`Self::forces_serial`].
+    fn forces_parallel(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        let n_chunks = 4 * self.threads();
+        let Engine {
+            search,
+            list,
+            walls,
+            near,
+            pool,
+            step,
+            wall_out,
+            ..
+        } = self;
+        let stats = pool.install(|| {
+            refresh(list, near, walls, search, s, true);
+            let pass = WallPass {
+                walls,
+                search,
+                wall_material: &ia.wall_material,
+                laws,
+                dt,
+                correct,
+                step: *step,
+            };
+            near.par_eval(&pass, s, wall_out);
+            let mut f = std::mem::take(&mut s.f);
+            let mut t = std::mem::take(&mut s.t);
+            let mut imp = std::mem::take(&mut s.impulse);
+            f.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
+            t.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
+            imp.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
+            let mut wall_stats = StepStats::default();
+            for (&i, (g, w)) in near.grains.iter().zip(wall_out.iter()) {
+                let i = i as usize;
+                f[i] = g.force;
+                t[i] = g.torque;
+                imp[i] = g.impulse;
+                wall_stats = wall_stats.merge(*w);
+            }
+            let st: &GrainState = s;
+            let pair_stats = chunked::pairs_chunked(
+                list, st, &mut f, &mut t, &mut imp, laws, dt, correct, n_chunks,
+            );
+            s.f = f;
+            s.t = t;
+            s.impulse = imp;
+            wall_stats.merge(pair_stats)
+        });
+        ia.stats = stats;
+    }
+}
+
+/// Rebuild the list and the near walls if some grain moved more than half the skin.
+fn refresh<S: Search>(
+    list: &mut NeighbourList,
+    near: &mut NearWalls,
+    walls: &[AnalyticWall],
+    search: &mut S,
+    s: &GrainState,
+    parallel: bool,
+) {
+    if list.stale(s, parallel) {
+        list.rebuild(s, search);
+        near.rebuild(walls, search, s, list.skin);
+    }
+}
+
+fn zero(v: &mut [Vec3]) {
+    v.iter_mut().for_each(|x| *x = Vec3::ZERO);
+}

@@ -1,8 +1,18 @@
-//! The reference kernel against the Rapier backend, and its thread-count determinism.
+//! The reference kernel against the Rapier backend, and their thread-count determinism.
 
 mod common;
 
 use common::*;
+use mixdem::run::BackendKind;
+
+fn sim_on(
+    m: &mixdem::model::Model,
+    backend: BackendKind,
+    dt: f64,
+    threads: usize,
+) -> mixdem::run::Simulation {
+    mixdem::experiments::build::sim(m, backend, dt, Some(threads), None)
+}
 
 fn bits(v: &[mixdem::math::Vec3]) -> Vec<[u64; 3]> {
     v.iter()
@@ -10,61 +20,98 @@ fn bits(v: &[mixdem::math::Vec3]) -> Vec<[u64; 3]> {
         .collect()
 }
 
-/// Kernel results are bit-identical for 1, 2 and 3 threads: every grain receives its
-/// wall, second-grain and own pair terms in entry order, whatever the chunking.
+/// A small bed whose floor is a triangle mesh (a fan of 8 triangles round the centre, so
+/// grains sit on faces, shared edges and the centre vertex) instead of a plane.
+fn bed_on_mesh_floor() -> mixdem::model::Model {
+    use mixdem::geometry::mesh::TriMeshData;
+    use mixdem::model::{Wall, WallShape};
+    use std::sync::Arc;
+    let mut m = small_bed(10, 5, 0.01, 0.3, 21);
+    let side = 10.0 * 1.1 * 0.01;
+    let c = 0.5 * side;
+    let mut vertices = vec![mixdem::math::Vec3::new(c, c, 0.0)];
+    for k in 0..8 {
+        let a = std::f64::consts::FRAC_PI_4 * k as f64;
+        // corners of a square larger than the box, on its diagonals and mid-sides
+        let r = if k % 2 == 0 { side } else { side * 2f64.sqrt() };
+        vertices.push(mixdem::math::Vec3::new(
+            c + r * a.cos(),
+            c + r * a.sin(),
+            0.0,
+        ));
+    }
+    let triangles = (0..8u32).map(|k| [0, 1 + k, 1 + (k + 1) % 8]).collect();
+    m.walls[0] = Wall {
+        name: "mesh floor".into(),
+        material: 1,
+        shape: WallShape::Mesh {
+            mesh: Arc::new(TriMeshData {
+                vertices,
+                triangles,
+            }),
+            source: "in code".into(),
+        },
+    };
+    m
+}
+
+fn assert_same(a: &mixdem::run::Simulation, b: &mixdem::run::Simulation, what: &str) {
+    assert_eq!(bits(&a.state.x), bits(&b.state.x), "{what}: positions");
+    assert_eq!(bits(&a.state.v), bits(&b.state.v), "{what}: velocities");
+    assert_eq!(bits(&a.state.w), bits(&b.state.w), "{what}: spins");
+    assert_eq!(a.stats(), b.stats(), "{what}: counters");
+}
+
+/// Results are bit-identical for 1, 2 and 3 threads on both backends: every grain
+/// receives its wall, second-grain and own pair terms in entry order, whatever the
+/// chunking.
 #[test]
-fn kernel_is_bit_identical_for_any_thread_count() {
+fn bit_identical_for_any_thread_count() {
     let m = small_bed(12, 6, 0.01, 0.3, 5);
     let dt = auto_dt(&m);
-    let mut a = kernel_sim(&m, dt, 1);
-    // 2 and 3 threads: different chunkings of the parallel path (4 chunks per thread)
-    let mut others = [kernel_sim(&m, dt, 2), kernel_sim(&m, dt, 3)];
-    for _ in 0..1500 {
-        a.step();
-        others.iter_mut().for_each(|b| b.step());
-    }
-    assert!(
-        a.stats().grain_contacts > 300,
-        "the bed must be in contact: {:?}",
-        a.stats()
-    );
-    for b in &others {
-        assert_eq!(bits(&a.state.x), bits(&b.state.x));
-        assert_eq!(bits(&a.state.v), bits(&b.state.v));
-        assert_eq!(bits(&a.state.w), bits(&b.state.w));
-        assert_eq!(a.stats(), b.stats());
+    for backend in [BackendKind::Kernel, BackendKind::Rapier] {
+        let mut a = sim_on(&m, backend, dt, 1);
+        // 2 and 3 threads: different chunkings of the parallel path (4 chunks per thread)
+        let mut others = [sim_on(&m, backend, dt, 2), sim_on(&m, backend, dt, 3)];
+        for _ in 0..1500 {
+            a.step();
+            others.iter_mut().for_each(|b| b.step());
+        }
+        assert!(
+            a.stats().grain_contacts > 300,
+            "the bed must be in contact: {:?}",
+            a.stats()
+        );
+        for (k, b) in others.iter().enumerate() {
+            assert_same(&a, b, &format!("{backend:?}, 1 vs {} threads", k + 2));
+        }
     }
 }
 
-/// Kernel and Rapier backends find the same contacts and give the same trajectories over
-/// the first 100 steps: RMS difference below 1e-6 grain diameters (they differ only in
-/// the order forces are summed, i.e. round-off, which chaos amplifies later).
+/// The two backends list the same pairs (the engine keeps the candidates closer than
+/// r_i + r_j + skin, whichever search found them) and share the force loop, so their
+/// trajectories are identical to the bit: on planes, and on a mesh floor, where Rapier's
+/// trimesh BVH and the kernel's triangle grid must offer the same touching triangles.
 #[test]
-fn kernel_matches_rapier_over_100_steps() {
-    let d = 0.01;
-    let m = small_bed(10, 5, d, 0.3, 9);
-    let dt = auto_dt(&m);
-    let mut a = kernel_sim(&m, dt, 2);
-    let mut b = rapier_sim(&m, dt);
-    let mut max_rms: f64 = 0.0;
-    for _ in 0..100 {
-        a.step();
-        b.step();
-        assert_eq!(a.stats().grain_contacts, b.stats().grain_contacts);
-        assert_eq!(a.stats().wall_contacts, b.stats().wall_contacts);
-        let n = a.state.len() as f64;
-        let ms: f64 = a
-            .state
-            .x
-            .iter()
-            .zip(&b.state.x)
-            .map(|(p, q)| (*p - *q).length_squared())
-            .sum::<f64>()
-            / n;
-        max_rms = max_rms.max(ms.sqrt() / d);
+fn kernel_and_rapier_agree_to_the_bit() {
+    for (name, m) in [
+        ("plane floor", small_bed(10, 5, 0.01, 0.3, 9)),
+        ("mesh floor", bed_on_mesh_floor()),
+    ] {
+        let dt = auto_dt(&m);
+        let mut a = sim_on(&m, BackendKind::Kernel, dt, 2);
+        let mut b = sim_on(&m, BackendKind::Rapier, dt, 1);
+        let mut wall_contacts = 0;
+        for step in 0..1500 {
+            a.step();
+            b.step();
+            assert_eq!(a.stats(), b.stats(), "{name}, step {step}");
+            wall_contacts = wall_contacts.max(a.stats().wall_contacts);
+        }
+        assert!(a.stats().grain_contacts > 50, "{name}: {:?}", a.stats());
+        assert!(wall_contacts > 40, "{name}: the floor must carry the bed");
+        assert_same(&a, &b, name);
     }
-    assert!(a.stats().grain_contacts > 50, "{:?}", a.stats());
-    assert!(max_rms < 1e-6, "RMS deviation {max_rms} d");
 }
 
 /// A single contact is summed the same way on both backends: impacts agree to the bit.

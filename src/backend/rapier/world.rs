@@ -221,3 +221,52 @@ impl Search for RapierSearch {
         out.dedup();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Rng;
+
+    /// Rapier's broad phase reports every pair closer than r_i + r_j + skin, through
+    /// pairs appearing and disappearing as the grains move (the events kept in the pair
+    /// set must stay a superset of the truth).
+    #[test]
+    fn reports_every_pair_within_the_skin() {
+        let m = crate::experiments::build::small_bed(8, 4, 0.01, 0.0, 3);
+        let mut s = GrainState::new(&m);
+        let skin = 0.002;
+        let mut search = RapierSearch::new(&m, skin);
+        let mut rng = Rng::new(11);
+        let mut out = Vec::new();
+        let mut seen_pairs = 0;
+        for round in 0..20 {
+            out.clear();
+            search.grain_pairs(&s, skin, &mut out);
+            let got: FxHashSet<[u32; 2]> = out.iter().copied().collect();
+            for i in 0..s.len() {
+                for j in i + 1..s.len() {
+                    let cut = s.radius[i] + s.radius[j] + skin;
+                    if (s.x[j] - s.x[i]).length() < cut {
+                        seen_pairs += 1;
+                        assert!(
+                            got.contains(&[i as u32, j as u32]),
+                            "round {round}: pair ({i}, {j}) missed"
+                        );
+                    }
+                }
+            }
+            // move every grain by up to 4 mm per axis: pairs come and go
+            for x in &mut s.x {
+                *x += Vec3::new(
+                    rng.range(-0.004, 0.004),
+                    rng.range(-0.004, 0.004),
+                    rng.range(-0.004, 0.004),
+                );
+            }
+        }
+        assert!(
+            seen_pairs > 2000,
+            "too few close pairs to test: {seen_pairs}"
+        );
+    }
+}

@@ -11,6 +11,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use mixdem::run::{self, BackendKind, RunError, RunOptions};
 use mixdem::{compare, scenario};
 
+/// Counts heap use, for the memory figures of `bench speed` (see `bench::alloc`).
+#[global_allocator]
+static ALLOC: mixdem::bench::alloc::CountingAlloc = mixdem::bench::alloc::CountingAlloc;
+
 #[derive(Parser)]
 #[command(
     name = "mixdem",
@@ -301,13 +305,17 @@ fn real_main() -> anyhow::Result<ExitCode> {
             let rows = mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}"))
                 .map_err(anyhow::Error::msg)?;
             for r in &rows {
+                let bytes = |b: Option<f64>| b.map_or("n/a".to_string(), |b| format!("{b:.0}"));
                 println!(
-                    "backend={} threads={} us_per_particle_step={:.4} ratio_vs_liggghts={}",
+                    "backend={} threads={} us_per_particle_step={:.4} ratio_vs_liggghts={} \
+                     peak_heap_bytes_per_grain={} peak_rss_bytes_per_grain={}",
                     r.backend,
                     r.threads.map_or("all".to_string(), |t| t.to_string()),
                     r.us_per_particle_step,
                     r.ratio_vs_liggghts
-                        .map_or("n/a".to_string(), |x| format!("{x:.3}"))
+                        .map_or("n/a".to_string(), |x| format!("{x:.3}")),
+                    bytes(r.peak_heap_bytes_per_grain),
+                    bytes(r.peak_bytes_per_grain)
                 );
             }
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

@@ -2,6 +2,7 @@
 //!
 //! How to run them and how the figures are measured is in `compare/liggghts/README.md`.
 
+pub mod alloc;
 mod liggghts_bed;
 pub mod speed;
 

@@ -1,8 +1,10 @@
 //! The settled-bed speed benchmark: LIGGGHTS's `in.bed` rebuilt as a mixdem [`Model`], timed
 //! on either backend, LIGGGHTS itself timed on `in.bed`, and the figures written as CSV.
 //!
-//! Cost is wall-clock time per particle-step (µs). Memory is the peak resident set size
-//! (`VmHWM` of `/proc/self/status`) per grain. VmHWM is process-wide: before each run it is
+//! Cost is wall-clock time per particle-step (µs). Memory is given twice per grain: the
+//! peak heap the run allocated (exact, from the counting allocator the `mixdem` binary
+//! installs, `bench::alloc`: model, state, backend, contact lists), and the peak resident
+//! set size (`VmHWM` of `/proc/self/status`), comparable with LIGGGHTS's. VmHWM is process-wide: before each run it is
 //! reset to the current RSS by writing `5` to `/proc/self/clear_refs` (Linux ≥ 4.0), so the
 //! figure is the peak during that run plus what the process already held (binary, test
 //! harness, an earlier run's freed-but-kept heap). For a clean figure time one configuration
@@ -139,6 +141,9 @@ pub struct BenchRun {
     /// Peak RSS (bytes) during setup, settling and timing, over the grain count; None where
     /// `/proc/self/status` is unreadable. See the module notes on what it includes.
     pub peak_rss_bytes_per_grain: Option<f64>,
+    /// Peak heap the run allocated (model, state, backend, contact lists) over the grain
+    /// count, from the counting allocator (`bench::alloc`); None where it is not installed.
+    pub peak_heap_bytes_per_grain: Option<f64>,
 }
 
 /// Time [`bed_model`] on `backend`: set up, run `settle_steps`, then time `timed_steps`
@@ -149,7 +154,14 @@ pub fn run_bed(
     settle_steps: u64,
     timed_steps: u64,
 ) -> BenchRun {
-    time_model(&bed_model(), backend, threads, settle_steps, timed_steps)
+    let base = super::alloc::reset_peak();
+    let model = bed_model();
+    let mut r = time_model(&model, backend, threads, settle_steps, timed_steps);
+    let n = model.grains.len().max(1) as f64;
+    r.peak_heap_bytes_per_grain = super::alloc::peak()
+        .zip(base)
+        .map(|(p, b)| p.saturating_sub(b) as f64 / n);
+    r
 }
 
 /// Time any model as [`run_bed`] does, at [`BED_DT_S`].
@@ -161,6 +173,7 @@ pub fn time_model(
     timed_steps: u64,
 ) -> BenchRun {
     reset_peak_rss();
+    let base = super::alloc::reset_peak();
     let mut sim = Simulation::new(model, make_backend(backend, model, threads), BED_DT_S);
     for _ in 0..settle_steps {
         sim.step();
@@ -177,6 +190,10 @@ pub fn time_model(
         us_per_particle_step: wall_s / (timed_steps.max(1) as f64 * n) * 1e6,
         wall_s,
         peak_rss_bytes_per_grain: peak_rss_bytes(std::process::id()).map(|b| b as f64 / n),
+        // the model's own heap is the caller's (run_bed counts it)
+        peak_heap_bytes_per_grain: super::alloc::peak()
+            .zip(base)
+            .map(|(p, b)| p.saturating_sub(b) as f64 / n),
     }
 }
 
@@ -205,8 +222,10 @@ pub struct SpeedRow {
     pub us_per_particle_step: f64,
     /// This row's cost over LIGGGHTS's (> 1: slower than LIGGGHTS); None if not measured.
     pub ratio_vs_liggghts: Option<f64>,
-    /// Peak RSS bytes per grain, if known.
+    /// Peak RSS bytes per grain, if known (the whole process: binary and libraries too).
     pub peak_bytes_per_grain: Option<f64>,
+    /// Peak heap bytes per grain the run allocated, if known (mixdem rows only).
+    pub peak_heap_bytes_per_grain: Option<f64>,
 }
 
 impl SpeedRow {
@@ -222,6 +241,7 @@ impl SpeedRow {
             us_per_particle_step: r.us_per_particle_step,
             ratio_vs_liggghts: liggghts_us.map(|l| r.us_per_particle_step / l),
             peak_bytes_per_grain: r.peak_rss_bytes_per_grain,
+            peak_heap_bytes_per_grain: r.peak_heap_bytes_per_grain,
         }
     }
 
@@ -235,6 +255,7 @@ impl SpeedRow {
             peak_bytes_per_grain: b
                 .peak_rss_bytes
                 .map(|p| p as f64 / b.timed.atoms.max(1) as f64),
+            peak_heap_bytes_per_grain: None,
         }
     }
 }
@@ -250,8 +271,8 @@ pub struct SpeedCsvError {
 }
 
 /// Write `rows` to `path` (its folder created), usually `bench/speed.csv`, with columns
-/// `backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain`; unknown
-/// values are empty.
+/// `backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,
+/// peak_heap_bytes_per_grain`; unknown values are empty.
 pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvError> {
     let err = |p: &Path, source| SpeedCsvError {
         path: p.to_path_buf(),
@@ -262,16 +283,17 @@ pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvErr
     }
     let opt = |v: Option<f64>, digits: usize| v.map_or(String::new(), |v| format!("{v:.digits$}"));
     let mut s = String::from(
-        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain\n",
+        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "{},{},{:.4},{},{}\n",
+            "{},{},{:.4},{},{},{}\n",
             r.backend,
             r.threads.map_or(String::new(), |t| t.to_string()),
             r.us_per_particle_step,
             opt(r.ratio_vs_liggghts, 3),
-            opt(r.peak_bytes_per_grain, 0)
+            opt(r.peak_bytes_per_grain, 0),
+            opt(r.peak_heap_bytes_per_grain, 0)
         ));
     }
     std::fs::write(path, s).map_err(|e| err(path, e))

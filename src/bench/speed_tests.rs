@@ -72,6 +72,7 @@ fn csv_columns() {
         us_per_particle_step: 0.2,
         wall_s: 1.0,
         peak_rss_bytes_per_grain: Some(3000.4),
+        peak_heap_bytes_per_grain: Some(700.2),
     };
     let rows = [
         SpeedRow::from_run(&run, Some(0.1)),
@@ -80,6 +81,7 @@ fn csv_columns() {
                 backend: BackendKind::Rapier,
                 threads: None,
                 peak_rss_bytes_per_grain: None,
+                peak_heap_bytes_per_grain: None,
                 ..run.clone()
             },
             None,
@@ -92,8 +94,8 @@ fn csv_columns() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(
         text,
-        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain\n\
-         kernel,2,0.2000,2.000,3000\nrapier,,0.2000,,\n"
+        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain\n\
+         kernel,2,0.2000,2.000,3000,700\nrapier,,0.2000,,,\n"
     );
     let _ = std::fs::remove_dir_all(path.parent().and_then(Path::parent).unwrap());
     let e = write_speed_csv(&rows, Path::new("/proc/no/such/speed.csv")).unwrap_err();

@@ -34,6 +34,15 @@ enum BackendArg {
     Kernel,
 }
 
+/// The scene of `bench speed`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum SceneArg {
+    /// The bed of in.bed.
+    Bed,
+    /// The bed with a meshed blade.
+    Blade,
+}
+
 impl From<BackendArg> for BackendKind {
     fn from(b: BackendArg) -> Self {
         match b {
@@ -68,6 +77,11 @@ enum Command {
         /// that blows up).
         #[arg(long)]
         allow_unstable: bool,
+        /// Compute every law as the scenario states it, and rotation, even parts that can
+        /// only give zero (the results are bit-identical; run.json lists what a pruned run
+        /// skips).
+        #[arg(long)]
+        no_prune: bool,
     },
     /// Run a scenario on both backends (or one backend against another kernel's output)
     /// and write compare.csv and compare.json with the verdict. Exit 4 if they disagree.
@@ -150,6 +164,10 @@ enum BenchCommand {
         /// Timed steps (in.bed: 4000).
         #[arg(long, default_value_t = 4000)]
         timed: u64,
+        /// The scene: `bed` (in.bed, also run in LIGGGHTS) or `blade` (the bed with a
+        /// meshed flat blade in its middle; mixdem only).
+        #[arg(long, value_enum, default_value_t = SceneArg::Bed)]
+        scene: SceneArg,
         /// Backends to time (default: kernel and rapier).
         #[arg(long, value_delimiter = ',')]
         backend: Option<Vec<BackendArg>>,
@@ -289,10 +307,15 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     settle,
                     timed,
                     backend,
+                    scene,
                     no_liggghts,
                 },
         } => {
             let plan = mixdem::bench::SpeedPlan {
+                scene: match scene {
+                    SceneArg::Bed => mixdem::bench::Scene::Bed,
+                    SceneArg::Blade => mixdem::bench::Scene::Blade,
+                },
                 in_bed: (!no_liggghts).then_some(in_bed),
                 backends: backend.map_or_else(
                     || vec![BackendKind::Kernel, BackendKind::Rapier],
@@ -391,6 +414,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
             quiet,
             threads,
             allow_unstable,
+            no_prune,
         } => {
             let Some(model) = load(&path) else {
                 return Ok(ExitCode::from(2));
@@ -410,6 +434,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 allow_unstable,
                 progress: !quiet,
                 scenario_path: Some(path.clone()),
+                prune: !no_prune,
             };
             match run::run(&model, &opts) {
                 Ok(report) => {

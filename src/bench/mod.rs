@@ -7,6 +7,6 @@ mod liggghts_bed;
 pub mod speed;
 
 pub use speed::{
-    BenchRun, SpeedPlan, SpeedRow, bed_model, measure_speed, run_bed, run_liggghts_bed,
-    write_speed_csv,
+    BenchRun, Scene, SpeedPlan, SpeedRow, bed_model, blade_model, measure_speed, run_bed,
+    run_liggghts_bed, run_scene, write_speed_csv,
 };

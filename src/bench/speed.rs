@@ -108,6 +108,75 @@ pub fn bed_model() -> Model {
     }
 }
 
+/// A mixer-like variant of the bed: [`bed_model`] with a flat blade meshed in its middle
+/// (a 0.12 m wide, 10 mm thick, 0.25 m tall box of 12 triangles across x at y = 0.1 m),
+/// the lattice grains that would overlap it left out. The blade stands still (moving
+/// walls come with the mixers); it exercises the mesh path of each backend: Rapier's
+/// trimesh collider and BVH, the kernel's triangle grid.
+pub fn blade_model() -> Model {
+    use crate::geometry::mesh::TriMeshData;
+    let mut m = bed_model();
+    let (lo, hi) = (Vec3::new(0.04, 0.095, 0.0), Vec3::new(0.16, 0.105, 0.25));
+    let keep: Vec<bool> = m
+        .grains
+        .position
+        .iter()
+        .zip(&m.grains.radius)
+        .map(|(p, r)| {
+            let q = p.clamp(lo, hi);
+            (*p - q).length() > *r
+        })
+        .collect();
+    let mut g = GrainSet::default();
+    for (i, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
+        let s = &m.grains;
+        g.push(
+            s.radius[i],
+            s.material[i],
+            s.species[i],
+            s.position[i],
+            s.velocity[i],
+        );
+    }
+    m.grains = g;
+    let v = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
+    let vertices: Vec<Vec3> = (0..8)
+        .map(|k| {
+            v(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect();
+    // outward-facing (counter-clockwise seen from outside) faces of the box
+    let quads = [
+        [0, 2, 3, 1], // z = lo
+        [4, 5, 7, 6], // z = hi
+        [0, 1, 5, 4], // y = lo
+        [2, 6, 7, 3], // y = hi
+        [0, 4, 6, 2], // x = lo
+        [1, 3, 7, 5], // x = hi
+    ];
+    let triangles = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    m.walls.push(Wall {
+        name: "blade".into(),
+        material: 0,
+        shape: WallShape::Mesh {
+            mesh: std::sync::Arc::new(TriMeshData {
+                vertices,
+                triangles,
+            }),
+            source: "bench blade".into(),
+        },
+    });
+    m.name = "blade".into();
+    m
+}
+
 /// `model` with its grains moved to where the kernel (all cores) has them after
 /// `settle_steps` steps of [`BED_DT_S`] (velocities and spins too; contact histories are
 /// not kept): a settled bed to time a slow backend on without settling it there.
@@ -154,8 +223,19 @@ pub fn run_bed(
     settle_steps: u64,
     timed_steps: u64,
 ) -> BenchRun {
+    run_scene(Scene::Bed, backend, threads, settle_steps, timed_steps)
+}
+
+/// Time `scene` as [`run_bed`] does the bed.
+pub fn run_scene(
+    scene: Scene,
+    backend: BackendKind,
+    threads: Option<usize>,
+    settle_steps: u64,
+    timed_steps: u64,
+) -> BenchRun {
     let base = super::alloc::reset_peak();
-    let model = bed_model();
+    let model = scene.model();
     let mut r = time_model(&model, backend, threads, settle_steps, timed_steps);
     let n = model.grains.len().max(1) as f64;
     r.peak_heap_bytes_per_grain = super::alloc::peak()
@@ -299,9 +379,30 @@ pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvErr
     std::fs::write(path, s).map_err(|e| err(path, e))
 }
 
+/// The scene a speed run times.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scene {
+    /// `in.bed` ([`bed_model`]), also run in LIGGGHTS.
+    Bed,
+    /// The bed with a meshed blade ([`blade_model`]): mixdem only.
+    Blade,
+}
+
+impl Scene {
+    /// The scene's model.
+    pub fn model(self) -> Model {
+        match self {
+            Scene::Bed => bed_model(),
+            Scene::Blade => blade_model(),
+        }
+    }
+}
+
 /// What [`measure_speed`] runs: the `mixdem bench speed` plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpeedPlan {
+    /// The scene (LIGGGHTS runs only for [`Scene::Bed`]).
+    pub scene: Scene,
     /// `in.bed` for the LIGGGHTS row; None (or no liggghts on PATH) leaves it out.
     pub in_bed: Option<PathBuf>,
     /// Backends to time, each at every thread count.
@@ -319,6 +420,7 @@ impl Default for SpeedPlan {
     /// and 2 threads on in.bed's 4000 + 4000 steps.
     fn default() -> Self {
         SpeedPlan {
+            scene: Scene::Bed,
             in_bed: Some(PathBuf::from("../shared/bench/liggghts/in.bed")),
             backends: vec![BackendKind::Kernel, BackendKind::Rapier],
             threads: vec![1, 2],
@@ -334,6 +436,7 @@ impl Default for SpeedPlan {
 pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<SpeedRow>, String> {
     let lig = match &plan.in_bed {
         None => None,
+        Some(_) if plan.scene != Scene::Bed => None,
         Some(p) if !p.is_file() => {
             log(&format!("note: {p:?} not found; no LIGGGHTS row"));
             None
@@ -357,7 +460,7 @@ pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<
     let (settle, timed) = (plan.settle_steps, plan.timed_steps);
     for &backend in &plan.backends {
         for &threads in &plan.threads {
-            let r = run_bed(backend, Some(threads), settle, timed);
+            let r = run_scene(plan.scene, backend, Some(threads), settle, timed);
             log(&format!(
                 "{} {threads} thread(s), {settle} + {timed} steps: {r:?}",
                 backend.name()

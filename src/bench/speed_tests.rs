@@ -138,6 +138,7 @@ fn measure_bed_speed() {
         PathBuf::from,
     );
     let plan = SpeedPlan {
+        scene: Scene::Bed,
         in_bed: (std::env::var("MIXDEM_BENCH_LIGGGHTS").as_deref() != Ok("0")).then_some(in_bed),
         backends: vec![BackendKind::Kernel, BackendKind::Rapier],
         threads: threads

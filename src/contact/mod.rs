@@ -29,7 +29,9 @@ pub struct PairGeometry {
     /// Effective mass m* = m_i m_j / (m_i + m_j) (kg); m for a wall.
     pub m_eff: f64,
     /// Effective rolling inertia I_r = [(I_i + m_i R_i²)⁻¹ + (I_j + m_j R_j²)⁻¹]⁻¹ (kg m²)
-    /// (Ai et al. 2011); I + m R² for a wall.
+    /// (Ai et al. 2011); I + m R² for a wall. Only a rolling law that
+    /// [uses it](rolling::RollingLaw::uses_inertia) reads it; for a grain pair whose law does
+    /// not, it is left at 0 (see `dynamics::evaluate_pair`).
     pub i_roll: f64,
 }
 

@@ -2,6 +2,8 @@
 //!
 //! The pair-derived constants (E*, G*, ζ from e) are computed once here at setup; the hot
 //! loop only calls [`PairLaw::evaluate`], which dispatches statically on small enums.
+//! [`PairTable::new`] composes every law as the scenario states it; [`PairTable::pruned`]
+//! drops the parts whose coefficients make them give zero (see `run::needs`).
 
 use super::damping::{Shape, zeta_for};
 use super::normal::{
@@ -55,6 +57,36 @@ impl PairLaw {
             m_roll,
         }
     }
+
+    /// The same law without the parts that can only give zero: no tangential law where
+    /// μ_s = μ_d = 0, no rolling law where μ_r = 0.
+    ///
+    /// Exact: with μ = 0 the Coulomb cap is 0, so the full tangential law returns the trial
+    /// force times 0 (±0 per component, trial force finite), and a rolling law with μ_r = 0
+    /// returns a torque of ±0 (its stiffness, cap and damping are all 0). Only the sign of
+    /// a zero can differ, which no sum of forces keeps (see `run::needs`). The histories
+    /// such a law would keep (ξ, the sliding flag, the rolling spring) enter no force.
+    pub fn pruned(self) -> PairLaw {
+        let frictionless = self.friction.mu_static == 0.0 && self.friction.mu_dynamic == 0.0;
+        let rolling_free = match self.rolling {
+            RollingLaw::None => true,
+            RollingLaw::ConstantTorque(l) => l.mu_r == 0.0,
+            RollingLaw::SpringDashpot(l) => l.mu_r == 0.0,
+        };
+        PairLaw {
+            tangential: if frictionless {
+                TangentialLaw::None
+            } else {
+                self.tangential
+            },
+            rolling: if rolling_free {
+                RollingLaw::None
+            } else {
+                self.rolling
+            },
+            ..self
+        }
+    }
 }
 
 /// Effective Young's modulus: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (Pa).
@@ -76,7 +108,8 @@ pub struct PairTable {
 }
 
 impl PairTable {
-    /// Compute all pair constants from the model.
+    /// Compute all pair constants from the model, every law as the scenario states it
+    /// (the time-step limits are computed from this table, pruned or not).
     pub fn new(model: &Model) -> Self {
         let n = model.materials.len();
         let mut laws = Vec::with_capacity(n * n);
@@ -86,6 +119,14 @@ impl PairTable {
             }
         }
         PairTable { n, laws }
+    }
+
+    /// Every pair law [pruned](PairLaw::pruned).
+    pub fn pruned(mut self) -> Self {
+        for l in &mut self.laws {
+            *l = l.pruned();
+        }
+        self
     }
 
     /// The law of materials `a` and `b`.
@@ -153,7 +194,6 @@ impl PairTable {
             }
         };
         let rolling = match laws.rolling {
-            _ if c.mu_rolling == 0.0 => RollingLaw::None,
             RollingLawKind::None => RollingLaw::None,
             RollingLawKind::ConstantTorque => {
                 RollingLaw::ConstantTorque(ConstantTorque { mu_r: c.mu_rolling })

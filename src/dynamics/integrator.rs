@@ -27,6 +27,11 @@ pub struct VelocityVerlet {
     /// Integrate orientations. A sphere's orientation enters no force, so it is skipped
     /// unless something reads it (clumps, orientation outputs).
     pub track_orientation: bool,
+    /// Integrate angular velocities. Off only when no torque can arise (`run::needs`):
+    /// every torque is then ±0, so ω + ½ dt τ/I = ω exactly and the rotational loops are
+    /// skipped; ω and the predicted ω stay as they started (equal, as `GrainState::new`
+    /// sets them). Orientations are still integrated if tracked.
+    pub rotation: bool,
 }
 
 impl VelocityVerlet {
@@ -47,6 +52,9 @@ impl VelocityVerlet {
                 *x += dt * v_half;
             });
         let track = self.track_orientation;
+        if !(self.rotation || track) {
+            return;
+        }
         s.w.par_iter_mut()
             .zip(s.w_pred.par_iter_mut())
             .zip(s.q.par_iter_mut())
@@ -86,6 +94,11 @@ impl VelocityVerlet {
             )
             .with_min_len(1024)
             .for_each(|(v, ((f, j), m))| *v += h * (*f / *m + g) + *j / *m);
+        s.step += 1;
+        s.time = s.step as f64 * self.dt;
+        if !(self.rotation || self.track_orientation) {
+            return;
+        }
         s.w.par_iter_mut()
             .zip(
                 s.t.par_iter()
@@ -98,7 +111,5 @@ impl VelocityVerlet {
                     *w += h * (*t / *inertia);
                 }
             });
-        s.step += 1;
-        s.time = s.step as f64 * self.dt;
     }
 }

@@ -51,8 +51,11 @@ pub struct WallContact {
 pub struct GrainPair {
     /// Kinematics at the contact.
     pub kin: Kinematics,
-    /// Effective quantities.
+    /// Effective quantities; `geo.i_roll` is 0 here and set by [`evaluate_pair`] when the
+    /// pair's rolling law uses it (three divisions saved on every other contact).
     pub geo: PairGeometry,
+    /// I + m R² of grain i and of grain j (kg m²), for the rolling inertia.
+    pub roll_inertia: (f64, f64),
     /// Lever arms from the centres of i and j to the contact point (m).
     pub arms: (f64, f64),
     /// Overlap over the smaller diameter.
@@ -118,11 +121,12 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
     let geo = PairGeometry {
         r_eff: ri * rj / rsum,
         m_eff: mi * mj / (mi + mj),
-        i_roll: 1.0 / (1.0 / (s.inertia[i] + mi * ri * ri) + 1.0 / (s.inertia[j] + mj * rj * rj)),
+        i_roll: 0.0,
     };
     Some(GrainPair {
         kin,
         geo,
+        roll_inertia: (s.inertia[i] + mi * ri * ri, s.inertia[j] + mj * rj * rj),
         arms: (ai, aj),
         overlap_over_d: overlap / (2.0 * ri.min(rj)),
     })
@@ -139,7 +143,12 @@ pub fn evaluate_pair(
     dt: f64,
     correct: bool,
 ) -> PairForces {
-    let (out, dj) = law_and_impulse(law, &c.geo, &c.kin, state, new, dt, correct);
+    let mut geo = c.geo;
+    if law.rolling.uses_inertia() {
+        let (a, b) = c.roll_inertia;
+        geo.i_roll = 1.0 / (1.0 / a + 1.0 / b);
+    }
+    let (out, dj) = law_and_impulse(law, &geo, &c.kin, state, new, dt, correct);
     let n = c.kin.normal;
     PairForces {
         force_i: out.force_on_i(n),

@@ -61,6 +61,10 @@ impl GrainState {
         let inertia = (0..n)
             .map(|i| 0.4 * mass[i] * g.radius[i] * g.radius[i])
             .collect();
+        // −0.0 components read as +0.0 (adding +0.0 does that and changes nothing else), so
+        // that a spin adding a torque of ±0 stays as it is whatever the sign of that zero
+        // (what keeps the skips of `run::needs` exact)
+        let w: Vec<Vec3> = g.angular_velocity.iter().map(|w| *w + Vec3::ZERO).collect();
         GrainState {
             time: 0.0,
             step: 0,
@@ -72,10 +76,10 @@ impl GrainState {
             rotation_locked: g.rotation_locked.clone(),
             x: g.position.clone(),
             v: g.velocity.clone(),
-            w: g.angular_velocity.clone(),
+            w: w.clone(),
             q: vec![Quat::IDENTITY; n],
             v_pred: g.velocity.clone(),
-            w_pred: g.angular_velocity.clone(),
+            w_pred: w,
             f: vec![Vec3::ZERO; n],
             t: vec![Vec3::ZERO; n],
             impulse: vec![Vec3::ZERO; n],

@@ -31,6 +31,19 @@ pub enum NormalLawKind {
     },
 }
 
+impl NormalLawKind {
+    /// The law's name in a scenario (`contact.normal.law`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            NormalLawKind::Linear { .. } => "linear",
+            NormalLawKind::Hertz => "hertz",
+            NormalLawKind::HertzMindlin => "hertz_mindlin",
+            NormalLawKind::WaltonBraun { .. } => "walton_braun",
+            NormalLawKind::Generalized { .. } => "generalized",
+        }
+    }
+}
+
 /// Tangential force law.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub enum TangentialLawKind {

@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::Simulation;
 use super::guard::{self, Instability};
 use super::timestep::{self, TimeStep, UnstableTimeStep};
+use super::{Needs, Simulation};
 use crate::backend::Backend;
 use crate::backend::engine::EngineOptions;
 use crate::backend::kernel::kernel_backend;
@@ -52,6 +52,9 @@ pub struct RunOptions {
     pub scenario_path: Option<PathBuf>,
     /// Worker threads (None: all cores).
     pub threads: Option<usize>,
+    /// Skip what the scene cannot need (`run::needs`); false computes everything, with
+    /// bit-identical results.
+    pub prune: bool,
 }
 
 /// Why a run could not be done.
@@ -112,13 +115,15 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
     let total = model.control.settle_s + duration;
     let steps = (total / dt.dt_s).ceil() as u64;
     let every = ((model.control.output_interval_s / dt.dt_s).round() as u64).max(1);
-    write_run_json(model, opts, &dt, None)?;
+    let needs = Needs::for_run(model, opts.prune);
+    write_run_json(model, opts, &dt, &needs, None)?;
 
     let started = Instant::now();
-    let mut sim = Simulation::new(
+    let mut sim = Simulation::with_pruning(
         model,
         make_backend(opts.backend, model, opts.threads),
         dt.dt_s,
+        opts.prune,
     );
     let mut summary = SummaryWriter::create(&dir.join("summary.csv"))?;
     let bar = progress_bar(opts.progress, steps);
@@ -166,7 +171,7 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
         ke_peak_j: ke_peak,
         ke_final_j: ke_now,
     };
-    write_run_json(model, opts, &dt, Some(&report))?;
+    write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)
 }
 
@@ -207,6 +212,7 @@ fn write_run_json(
     model: &Model,
     opts: &RunOptions,
     dt: &TimeStep,
+    needs: &Needs,
     report: Option<&RunReport>,
 ) -> Result<(), OutputError> {
     let mut resolved = serde_json::to_value(model).unwrap_or(serde_json::Value::Null);
@@ -221,6 +227,8 @@ fn write_run_json(
         "status": report.map_or("running", |r| r.status),
         "counts": { "grains": model.grains.len(), "walls": model.walls.len(), "materials": model.materials.len() },
         "dt": dt,
+        "prune": opts.prune,
+        "skipped": needs.skipped(model),
         "report": report,
         "model": resolved,
     });

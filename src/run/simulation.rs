@@ -1,8 +1,10 @@
 //! A simulation: state, laws, integrator and a backend, stepped together.
 
+use super::Needs;
 use crate::backend::Backend;
 use crate::contact::PairTable;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
+use crate::math::Vec3;
 use crate::model::Model;
 
 /// Everything that advances in time.
@@ -15,13 +17,27 @@ pub struct Simulation {
     pub integrator: VelocityVerlet,
     /// Contact detection.
     pub backend: Box<dyn Backend>,
+    /// What the run computes (see [`super::needs`]).
+    pub needs: Needs,
 }
 
 impl Simulation {
-    /// Set up from a model with time step `dt`, and evaluate the initial forces.
+    /// Set up from a model with time step `dt`, skipping what the scene cannot need, and
+    /// evaluate the initial forces.
     pub fn new(model: &Model, backend: Box<dyn Backend>, dt: f64) -> Self {
+        Self::with_pruning(model, backend, dt, true)
+    }
+
+    /// [`Self::new`]; with `prune` false every law is computed as the scenario states it,
+    /// and rotation is integrated, even where they can only give zero (the results are
+    /// bit-identical: [`super::needs`]). The skips are decided from the model: set spins
+    /// there, not on the state afterwards (a run without rotation never copies ω into the
+    /// predicted ω).
+    pub fn with_pruning(model: &Model, backend: Box<dyn Backend>, dt: f64, prune: bool) -> Self {
+        let needs = Needs::for_run(model, prune);
+        let laws = PairTable::new(model);
         let interactions = Interactions {
-            laws: PairTable::new(model),
+            laws: if prune { laws.pruned() } else { laws },
             wall_material: model.walls.iter().map(|w| w.material).collect(),
             stats: StepStats::default(),
             dt,
@@ -32,10 +48,13 @@ impl Simulation {
             interactions,
             integrator: VelocityVerlet {
                 dt,
-                gravity: model.gravity,
+                // −0.0 components read as +0.0, as the initial spins (see `run::needs`)
+                gravity: model.gravity + Vec3::ZERO,
                 track_orientation: false,
+                rotation: needs.rotation,
             },
             backend,
+            needs,
         };
         sim.backend
             .compute_forces(&mut sim.state, &mut sim.interactions);

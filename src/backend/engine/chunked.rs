@@ -57,6 +57,33 @@ pub(super) fn eval_entry(
     }
 }
 
+/// The `slot` of an entry that is not a cross pair.
+pub const NOT_CROSS: u32 = u32::MAX;
+
+/// Number the cross pairs of the chunking `bounds` in entry order (`list.slot`) and size
+/// their outputs (`list.out`): only cross pairs need one, a fraction of the list.
+fn assign_cross_slots(list: &mut NeighbourList, bounds: &[usize]) {
+    list.slot.clear();
+    list.slot.reserve_exact(list.entries.len());
+    list.slot_cuts.clear();
+    let mut next = 0u32;
+    for (c, w) in bounds.windows(2).enumerate() {
+        if c > 0 {
+            list.slot_cuts.push(next as usize);
+        }
+        let (e_lo, e_hi) = (list.own[w[0]] as usize, list.own[w[1]] as usize);
+        for e in &list.entries[e_lo..e_hi] {
+            if e.j as usize >= w[1] {
+                list.slot.push(next);
+                next += 1;
+            } else {
+                list.slot.push(NOT_CROSS);
+            }
+        }
+    }
+    list.out = vec![CrossOut::default(); next as usize];
+}
+
 /// Grain ranges of `n_chunks` chunks with about equal numbers of listed pairs.
 fn chunk_bounds(own: &[u32], n_chunks: usize) -> Vec<usize> {
     let n = own.len() - 1;
@@ -104,16 +131,20 @@ pub(super) fn pairs_chunked(
     correct: bool,
     n_chunks: usize,
 ) -> StepStats {
-    if list.out.len() != list.entries.len() {
-        list.out = vec![CrossOut::default(); list.entries.len()];
-    }
     let bounds = chunk_bounds(&list.own, n_chunks);
     let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
     let cuts_e: Vec<usize> = cuts_g.iter().map(|&g| list.own[g] as usize).collect();
     let chunk_of_end: Vec<usize> = bounds[1..].to_vec();
+    if list.chunked_for != Some((list.builds, n_chunks)) {
+        assign_cross_slots(list, &bounds);
+        list.chunked_for = Some((list.builds, n_chunks));
+    }
+    // each chunk's cross pairs have consecutive output slots from its first one
+    let cuts_o = list.slot_cuts.clone();
     let NeighbourList {
         entries,
         out,
+        slot,
         own,
         rev_start,
         rev,
@@ -122,12 +153,15 @@ pub(super) fn pairs_chunked(
     // 2. cross pairs into their outputs
     let cross_stats = split_at(entries, &cuts_e)
         .into_par_iter()
-        .zip(split_at(out, &cuts_e).into_par_iter())
+        .zip(split_at(out, &cuts_o).into_par_iter())
         .zip(chunk_of_end.par_iter())
         .map(|((es, os), &g_hi)| {
             let mut st = StepStats::default();
-            for (e, o) in es.iter_mut().zip(os.iter_mut()) {
+            let mut m = 0;
+            for e in es.iter_mut() {
                 if e.j as usize >= g_hi {
+                    let o = &mut os[m];
+                    m += 1;
                     match eval_entry(s, e, laws, dt, correct) {
                         Some((p, ov)) => {
                             *o = CrossOut {
@@ -146,7 +180,7 @@ pub(super) fn pairs_chunked(
         .reduce(StepStats::default, StepStats::merge);
     // 3. each chunk: cross pairs where its grains are second, then its own entries
     let out: &[CrossOut] = out;
-    let (own, rev_start, rev) = (&*own, &*rev_start, &*rev);
+    let (own, rev_start, rev, slot) = (&*own, &*rev_start, &*rev, &*slot);
     let chunk_stats = split_at(entries, &cuts_e)
         .into_par_iter()
         .zip(split_at(f, &cuts_g).into_par_iter())
@@ -163,7 +197,7 @@ pub(super) fn pairs_chunked(
                     if k >= e_lo {
                         break; // entries of this chunk come next, in the walk below
                     }
-                    let o = &out[k];
+                    let o = &out[slot[k] as usize];
                     if o.active {
                         let (l, o) = (g - g_lo, &o.forces);
                         fc[l] -= o.force_i;
@@ -176,7 +210,7 @@ pub(super) fn pairs_chunked(
                 let (i, j) = (e.i as usize - g_lo, e.j as usize);
                 if j >= g_hi {
                     if e.active {
-                        let o = &out[e_lo + k].forces;
+                        let o = &out[slot[e_lo + k] as usize].forces;
                         fc[i] += o.force_i;
                         tc[i] += o.torque_i;
                         ic[i] += o.impulse_i;

@@ -37,12 +37,11 @@ pub trait Search: Send + Sync {
     /// engine drops them by distance).
     fn grain_pairs(&mut self, s: &GrainState, skin: f64, out: &mut Vec<[u32; 2]>);
 
-    /// Whether grain `i`, whose sphere grown by the skin is (`c`, `reach`), may touch mesh
-    /// wall `w`. Called after [`Self::grain_pairs`] for the same positions.
-    fn near_mesh(&self, w: usize, i: usize, c: Vec3, reach: f64, tris: &mut Vec<u32>) -> bool {
-        let _ = i;
-        self.triangles(w, c, reach, tris);
-        !tris.is_empty()
+    /// Whether grain `i` may be near mesh wall `w` at all (a cheap first filter before
+    /// the triangles are searched; default: yes).
+    fn may_touch_mesh(&self, w: usize, i: usize) -> bool {
+        let _ = (w, i);
+        true
     }
 
     /// Into `out`: the triangles of mesh wall `w` whose bounding boxes meet the box

@@ -31,8 +31,14 @@ pub struct Entry {
 pub struct NeighbourList {
     /// Entries sorted by (i, j).
     pub entries: Vec<Entry>,
-    /// Outputs of the cross pairs of a chunked evaluation (`chunked.rs`), by entry.
+    /// Outputs of the cross pairs of a chunked evaluation (`chunked.rs`), by cross slot.
     pub out: Vec<CrossOut>,
+    /// Cross slot of each entry for the current chunking (`chunked::NOT_CROSS` if none).
+    pub slot: Vec<u32>,
+    /// First cross slot of every chunk but the first.
+    pub slot_cuts: Vec<usize>,
+    /// The (build, chunk count) that `slot` and `out` were laid out for.
+    pub chunked_for: Option<(u64, usize)>,
     /// `own[i]..own[i+1]`: the entries whose first grain is i.
     pub own: Vec<u32>,
     /// `rev_start[j]..rev_start[j+1]` index `rev`: the entries whose second grain is j,
@@ -79,7 +85,11 @@ impl NeighbourList {
         use std::mem::size_of;
         self.entries.capacity() * size_of::<Entry>()
             + self.out.capacity() * size_of::<CrossOut>()
-            + (self.own.capacity() + self.rev_start.capacity() + self.rev.capacity()) * 4
+            + (self.own.capacity()
+                + self.rev_start.capacity()
+                + self.rev.capacity()
+                + self.slot.capacity())
+                * 4
             + self.x_ref.capacity() * size_of::<Vec3>()
     }
 
@@ -117,25 +127,22 @@ impl NeighbourList {
         }
         drop(cand);
         drop(fill);
-        let old = std::mem::take(&mut self.entries);
-        let old_own = std::mem::take(&mut self.own);
+        // the histories to carry: only the touching pairs have one (the others are
+        // default), so the old list is freed before the new one is built
+        let carried: Vec<Entry> = self.entries.iter().filter(|e| e.active).copied().collect();
+        self.entries = Vec::new();
         let mut entries = Vec::with_capacity(partners.len());
+        let mut k = 0;
         for i in 0..n {
             let near = &mut partners[own[i] as usize..own[i + 1] as usize];
             near.sort_unstable();
-            // carry histories: merge with the old entries of i (both sorted by j)
-            let olds: &[Entry] = if i + 1 < old_own.len() {
-                &old[old_own[i] as usize..old_own[i + 1] as usize]
-            } else {
-                &[]
-            };
-            let mut k = 0;
             for (m, &j) in near.iter().enumerate() {
                 // a pair reported twice keeps one entry
                 if m > 0 && near[m - 1] == j {
                     continue;
                 }
-                while k < olds.len() && olds[k].j < j {
+                // both sorted by (i, j): merge
+                while k < carried.len() && (carried[k].i, carried[k].j) < (i as u32, j) {
                     k += 1;
                 }
                 let mut e = Entry {
@@ -143,14 +150,14 @@ impl NeighbourList {
                     j,
                     ..Default::default()
                 };
-                if k < olds.len() && olds[k].j == j {
-                    e.active = olds[k].active;
-                    e.state = olds[k].state;
+                if k < carried.len() && (carried[k].i, carried[k].j) == (i as u32, j) {
+                    e.active = true;
+                    e.state = carried[k].state;
                 }
                 entries.push(e);
             }
         }
-        drop(old);
+        drop(carried);
         drop(partners);
         // offsets again: duplicates may have been dropped
         let mut own = vec![0u32; n + 1];
@@ -176,6 +183,8 @@ impl NeighbourList {
         }
         // the chunked path sizes its outputs itself; a one-thread run never needs them
         self.out = Vec::new();
+        self.slot = Vec::new();
+        self.chunked_for = None;
         self.entries = entries;
         self.own = own;
         self.rev_start = rev_start;

@@ -12,6 +12,7 @@ use crate::dynamics::{
 };
 use crate::geometry::mesh::TriMeshData;
 use crate::geometry::mesh_contact::{MeshContact, MeshTopology, sphere_mesh_contacts};
+use crate::geometry::triangle::closest_point;
 use crate::geometry::walls::{AnalyticContact, Cylinder, plane_contact};
 use crate::math::Vec3;
 use crate::model::{Model, WallShape};
@@ -89,23 +90,50 @@ impl NearWalls {
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();
         self.walls.clear();
-        let (mut tmp, mut tris) = (Vec::new(), Vec::new());
+        // which walls each grain is near, on the current pool (one bit per wall in
+        // blocks of 64), then the lists assembled in grain order
+        let blocks = walls.len().div_ceil(64);
+        let mut masks = vec![0u64; s.len() * blocks];
+        masks
+            .par_chunks_mut(blocks)
+            .enumerate()
+            .with_min_len(512)
+            .for_each_init(
+                || (Vec::new(), Vec::new()),
+                |(tmp, tris), (i, m)| {
+                    let (c, reach) = (s.x[i], s.radius[i] + skin);
+                    for (w, wall) in walls.iter().enumerate() {
+                        let close = match wall {
+                            AnalyticWall::Plane { point, normal } => {
+                                (c - *point).dot(*normal) < reach
+                            }
+                            AnalyticWall::Cylinder(cyl) => {
+                                tmp.clear();
+                                cyl.contacts(c, reach, tmp);
+                                !tmp.is_empty()
+                            }
+                            AnalyticWall::Mesh { mesh, .. } => {
+                                search.may_touch_mesh(w, i) && {
+                                    search.triangles(w, c, reach, tris);
+                                    within(mesh, tris, c, reach)
+                                }
+                            }
+                        };
+                        if close {
+                            m[w / 64] |= 1 << (w % 64);
+                        }
+                    }
+                },
+            );
         let mut k_old = 0;
         for i in 0..s.len() {
             let first = self.walls.len();
-            let (c, reach) = (s.x[i], s.radius[i] + skin);
-            for (w, wall) in walls.iter().enumerate() {
-                let close = match wall {
-                    AnalyticWall::Plane { point, normal } => (c - *point).dot(*normal) < reach,
-                    AnalyticWall::Cylinder(cyl) => {
-                        tmp.clear();
-                        cyl.contacts(c, reach, &mut tmp);
-                        !tmp.is_empty()
-                    }
-                    AnalyticWall::Mesh { .. } => search.near_mesh(w, i, c, reach, &mut tris),
-                };
-                if close {
-                    self.walls.push(w as u16);
+            for (b, &m) in masks[i * blocks..(i + 1) * blocks].iter().enumerate() {
+                let mut m = m;
+                while m != 0 {
+                    self.walls
+                        .push((64 * b + m.trailing_zeros() as usize) as u16);
+                    m &= m - 1;
                 }
             }
             while k_old < old_grains.len() && (old_grains[k_old] as usize) < i {
@@ -169,6 +197,15 @@ impl NearWalls {
                 .map(|v| v.capacity() * size_of::<WallSlot>())
                 .sum::<usize>()
     }
+}
+
+/// Whether one of the triangles `tris` of `mesh` comes within `reach` of `c` (a search
+/// offers triangles by their boxes, which for a big triangle reach far past it).
+fn within(mesh: &TriMeshData, tris: &[u32], c: Vec3, reach: f64) -> bool {
+    tris.iter().any(|&t| {
+        let [a, b, d] = mesh.triangles[t as usize].map(|v| mesh.vertices[v as usize]);
+        (closest_point(c, a, b, d).0 - c).length_squared() < reach * reach
+    })
 }
 
 /// A wall contact history of one grain.

@@ -53,19 +53,31 @@ impl Search for CellSearch {
     }
 
     fn grain_pairs(&mut self, s: &GrainState, skin: f64, out: &mut Vec<[u32; 2]>) {
+        use rayon::prelude::*;
         let r_max = s.radius.iter().copied().fold(0.0, f64::max);
         let grid = CellGrid::build(&s.x, 2.0 * r_max + skin);
-        for i in 0..s.len() {
-            let (xi, ri) = (s.x[i], s.radius[i]);
-            grid.for_each_near(xi, |j| {
-                let j = j as usize;
-                if j > i {
-                    let cut = ri + s.radius[j] + skin;
-                    if (s.x[j] - xi).length_squared() < cut * cut {
-                        out.push([i as u32, j as u32]);
+        // per grain on the current pool; the engine sorts the pairs, so the order in
+        // which the pieces arrive does not matter
+        let pieces: Vec<Vec<[u32; 2]>> = (0..s.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .fold(Vec::new, |mut v, i| {
+                let (xi, ri) = (s.x[i], s.radius[i]);
+                grid.for_each_near(xi, |j| {
+                    let j = j as usize;
+                    if j > i {
+                        let cut = ri + s.radius[j] + skin;
+                        if (s.x[j] - xi).length_squared() < cut * cut {
+                            v.push([i as u32, j as u32]);
+                        }
                     }
-                }
-            });
+                });
+                v
+            })
+            .collect();
+        out.reserve(pieces.iter().map(Vec::len).sum());
+        for p in pieces {
+            out.extend_from_slice(&p);
         }
     }
 

@@ -8,6 +8,10 @@ use crate::math::Vec3;
 #[derive(Clone, Debug)]
 pub struct TriangleGrid {
     grid: GridIndex,
+    /// Bounding box of all triangles: the clamped grid would offer the boundary cells'
+    /// triangles to any point outside it.
+    lo: Vec3,
+    hi: Vec3,
     start: Vec<u32>,
     items: Vec<u32>,
 }
@@ -28,6 +32,8 @@ impl TriangleGrid {
         let grid = GridIndex::fit(lo, hi, cell, 64 * mesh.triangles.len() + 64);
         let mut g = TriangleGrid {
             grid,
+            lo,
+            hi,
             start: Vec::new(),
             items: Vec::new(),
         };
@@ -54,6 +60,9 @@ impl TriangleGrid {
     /// Triangles whose cells overlap the box around a sphere, sorted, no duplicates.
     pub fn candidates(&self, c: Vec3, r: f64, out: &mut Vec<u32>) {
         out.clear();
+        if (c + Vec3::splat(r)).cmplt(self.lo).any() || (c - Vec3::splat(r)).cmpgt(self.hi).any() {
+            return;
+        }
         let (ca, cb) = (
             self.grid.cell_of(c - Vec3::splat(r)),
             self.grid.cell_of(c + Vec3::splat(r)),

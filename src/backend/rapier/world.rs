@@ -199,12 +199,9 @@ impl Search for RapierSearch {
         );
     }
 
-    fn near_mesh(&self, w: usize, i: usize, c: Vec3, reach: f64, tris: &mut Vec<u32>) -> bool {
-        if !self.mesh_pairs.contains(&((w as u64) << 32 | i as u64)) {
-            return false;
-        }
-        self.triangles(w, c, reach, tris);
-        !tris.is_empty()
+    /// Only grains whose box the broad phase pairs with the mesh's.
+    fn may_touch_mesh(&self, w: usize, i: usize) -> bool {
+        self.mesh_pairs.contains(&((w as u64) << 32 | i as u64))
     }
 
     fn triangles(&self, w: usize, c: Vec3, r: f64, out: &mut Vec<u32>) {

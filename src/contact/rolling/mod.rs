@@ -25,6 +25,13 @@ pub enum RollingLaw {
 }
 
 impl RollingLaw {
+    /// Whether the law reads the rolling inertia [`PairGeometry::i_roll`] (only the
+    /// dashpot of the spring-dashpot law does), so it is computed only where it is.
+    #[inline]
+    pub fn uses_inertia(&self) -> bool {
+        matches!(self, RollingLaw::SpringDashpot(_))
+    }
+
     /// Rolling torque on grain i (N m); `fn_n` the normal force, `kn` the normal stiffness.
     #[inline]
     pub fn torque(

@@ -17,6 +17,16 @@ use rayon::prelude::*;
 
 use crate::math::{Quat, Vec3};
 
+/// Grains per rayon piece: 1024, or all of them on a one-thread pool (no splitting, no
+/// joins: the loop runs as a plain loop on the caller's thread).
+fn piece() -> usize {
+    if rayon::current_num_threads() == 1 {
+        usize::MAX
+    } else {
+        1024
+    }
+}
+
 /// The velocity Verlet integrator.
 #[derive(Clone, Copy, Debug)]
 pub struct VelocityVerlet {
@@ -43,7 +53,7 @@ impl VelocityVerlet {
             .zip(s.v.par_iter_mut())
             .zip(s.v_pred.par_iter_mut())
             .zip(s.f.par_iter().zip(s.mass.par_iter()))
-            .with_min_len(1024)
+            .with_min_len(piece())
             .for_each(|(((x, v), vp), (f, m))| {
                 let a = *f / *m + g;
                 let v_half = *v + h * a;
@@ -63,7 +73,7 @@ impl VelocityVerlet {
                     .zip(s.inertia.par_iter())
                     .zip(s.rotation_locked.par_iter()),
             )
-            .with_min_len(1024)
+            .with_min_len(piece())
             .for_each(|(((w, wp), q), ((t, inertia), locked))| {
                 if *locked {
                     *wp = *w;
@@ -92,7 +102,7 @@ impl VelocityVerlet {
                     .zip(s.impulse.par_iter())
                     .zip(s.mass.par_iter()),
             )
-            .with_min_len(1024)
+            .with_min_len(piece())
             .for_each(|(v, ((f, j), m))| *v += h * (*f / *m + g) + *j / *m);
         s.step += 1;
         s.time = s.step as f64 * self.dt;
@@ -105,7 +115,7 @@ impl VelocityVerlet {
                     .zip(s.inertia.par_iter())
                     .zip(s.rotation_locked.par_iter()),
             )
-            .with_min_len(1024)
+            .with_min_len(piece())
             .for_each(|(w, ((t, inertia), locked))| {
                 if !*locked {
                     *w += h * (*t / *inertia);

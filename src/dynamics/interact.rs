@@ -97,7 +97,8 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
         return None;
     }
     let dist = dist2.sqrt();
-    let n = d / dist;
+    // one division for the three components
+    let n = d * dist.recip();
     let overlap = rsum - dist;
     let (ai, aj) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
     let rel =

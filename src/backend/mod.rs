@@ -6,10 +6,12 @@ pub mod engine;
 pub mod kernel;
 pub mod rapier;
 
+use std::sync::Arc;
+
 use crate::dynamics::{GrainState, Interactions};
 
 /// A way of finding every contact of the current positions and evaluating it.
-pub trait Backend {
+pub trait Backend: Send {
     /// Short name used in outputs (`rapier`, `kernel`).
     fn name(&self) -> &'static str;
 
@@ -17,10 +19,12 @@ pub trait Backend {
     /// through `ia` (which holds the laws).
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions);
 
-    /// Run `f` on the backend's worker threads (the integrator's per-grain loops go
-    /// there, so `--threads` holds for the whole step). Default: the caller's pool.
-    fn install(&self, f: &mut (dyn FnMut() + Send)) {
-        f()
+    /// The backend's worker threads: whole steps (the integrator's per-grain loops too)
+    /// and whole runs go there, so `--threads` holds for everything, and a run entered
+    /// once (`Simulation::in_pool`) hands no work between threads per step. None: the
+    /// caller's pool.
+    fn pool(&self) -> Option<Arc<rayon::ThreadPool>> {
+        None
     }
 
     /// The (wall, feature) keys of grain `i`'s wall contacts at the last evaluation

@@ -255,14 +255,17 @@ pub fn time_model(
     reset_peak_rss();
     let base = super::alloc::reset_peak();
     let mut sim = Simulation::new(model, make_backend(backend, model, threads), BED_DT_S);
-    for _ in 0..settle_steps {
-        sim.step();
-    }
-    let start = Instant::now();
-    for _ in 0..timed_steps {
-        sim.step();
-    }
-    let wall_s = start.elapsed().as_secs_f64();
+    // on the backend's threads throughout, as `mixdem run` does
+    let wall_s = sim.in_pool(|sim| {
+        for _ in 0..settle_steps {
+            sim.step();
+        }
+        let start = Instant::now();
+        for _ in 0..timed_steps {
+            sim.step();
+        }
+        start.elapsed().as_secs_f64()
+    });
     let n = model.grains.len().max(1) as f64;
     BenchRun {
         backend,

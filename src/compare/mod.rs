@@ -6,7 +6,9 @@
 //!   difference of positions (in grain diameters) over the first steps shows that they find
 //!   the same contacts and compute the same forces. A granular flow is chaotic, so round-off
 //!   differences (the order in which forces are summed) grow exponentially later: beyond
-//!   the short horizon trajectories are *expected* to diverge and only statistics compare;
+//!   the short horizon trajectories are *expected* to diverge and only statistics compare.
+//!   (mixdem's two backends share the force loop and list the same pairs, so between them
+//!   the difference stays exactly 0, which the verdict says; another kernel diverges.);
 //! - **bulk statistics** at every output: kinetic energy, contacts, coordination number and
 //!   packing fraction (both measured geometrically from positions, `measure`).
 
@@ -136,10 +138,18 @@ impl CompareReport {
             100.0 * self.coordination_rel,
             100.0 * t.coordination_rel
         );
-        let _ = writeln!(
-            s,
-            "  note: granular flow is chaotic — beyond the short horizon the trajectories diverge by design; compare statistics there"
-        );
+        if !self.rows.is_empty() && self.rows.iter().all(|r| r.rms_dev_over_d == 0.0) {
+            let _ = writeln!(
+                s,
+                "  note: the positions are identical at every output of the whole run (the two \
+                 backends share the force loop and list the same pairs, so they agree to the bit)"
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "  note: granular flow is chaotic — beyond the short horizon the trajectories diverge by design; compare statistics there"
+            );
+        }
         let _ = write!(
             s,
             "  verdict: {}",

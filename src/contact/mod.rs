@@ -35,6 +35,29 @@ pub struct PairGeometry {
     pub i_roll: f64,
 }
 
+/// The Hertzian scale of a contact, taken once and shared by the laws that need it (the
+/// Hertz–Mindlin normal law and the Mindlin tangential law): two square roots per contact
+/// instead of four.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContactScale {
+    /// Contact radius a = √(R* δ) (m).
+    pub a: f64,
+    /// √(a m*) (√(kg m)), the velocity-independent part of √(S m*) for S ∝ a.
+    pub q: f64,
+}
+
+impl ContactScale {
+    /// The scale of a contact with effective quantities `g` at overlap `overlap` (m).
+    #[inline]
+    pub fn new(g: &PairGeometry, overlap: f64) -> Self {
+        let a = (g.r_eff * overlap).sqrt();
+        ContactScale {
+            a,
+            q: (a * g.m_eff).sqrt(),
+        }
+    }
+}
+
 /// Kinematics of a contact at the time the force is evaluated.
 #[derive(Clone, Copy, Debug)]
 pub struct Kinematics {

@@ -11,7 +11,7 @@ use super::normal::{
 };
 use super::rolling::{ConstantTorque, RollingLaw, SpringDashpot};
 use super::tangential::{Coulomb, GeneralizedTangential, LinearSpring, Mindlin, TangentialLaw};
-use super::{ContactOutput, ContactState, Kinematics, PairGeometry};
+use super::{ContactOutput, ContactScale, ContactState, Kinematics, PairGeometry};
 use crate::model::{Material, Model, NormalLawKind, RollingLawKind, TangentialLawKind};
 
 /// Everything needed to evaluate one contact of a material pair.
@@ -38,11 +38,21 @@ impl PairLaw {
         k: &Kinematics,
         s: &mut ContactState,
     ) -> ContactOutput {
-        let nf = self.normal.force(g, k, s);
+        // the Hertzian scale, once, for the laws that use it
+        let hertzian = matches!(self.normal, NormalLaw::HertzMindlin(_))
+            || matches!(self.tangential, TangentialLaw::Mindlin(_));
+        let c = if hertzian {
+            ContactScale::new(g, k.overlap)
+        } else {
+            ContactScale::default()
+        };
+        let nf = self.normal.force_scaled(g, k, &c, s);
         let total = nf.total();
         let clamped = self.clamp && total < 0.0;
         let fn_n = if clamped { 0.0 } else { total };
-        let ft = self.tangential.force(g, k, fn_n, &self.friction, s);
+        let ft = self
+            .tangential
+            .force_scaled(g, k, &c, fn_n, &self.friction, s);
         let m_roll = self.rolling.torque(g, k, fn_n, nf.stiffness, s);
         let (elastic, viscous) = if clamped {
             (0.0, 0.0)
@@ -165,7 +175,10 @@ impl PairTable {
             NormalLawKind::Hertz => (NormalLaw::Hertz(Hertz { e_star }), 0.0),
             NormalLawKind::HertzMindlin => {
                 let zeta = zeta_for(Shape::Hertz, c.restitution, clamp);
-                (NormalLaw::HertzMindlin(HertzMindlin { e_star, zeta }), zeta)
+                (
+                    NormalLaw::HertzMindlin(HertzMindlin::new(e_star, zeta)),
+                    zeta,
+                )
             }
             NormalLawKind::WaltonBraun { k_load_n_m } => {
                 let k_unload = k_load_n_m / (c.restitution * c.restitution);
@@ -188,7 +201,7 @@ impl PairTable {
                 k: stiffness_n_m,
                 zeta,
             }),
-            TangentialLawKind::Mindlin => TangentialLaw::Mindlin(Mindlin { g_star, zeta }),
+            TangentialLawKind::Mindlin => TangentialLaw::Mindlin(Mindlin::new(g_star, zeta)),
             TangentialLawKind::Generalized { k, beta, c: damp } => {
                 TangentialLaw::Generalized(GeneralizedTangential { k, beta, c: damp })
             }

@@ -17,10 +17,15 @@ use rayon::prelude::*;
 
 use crate::math::{Quat, Vec3};
 
-/// Grains per rayon piece: 1024, or all of them on a one-thread pool (no splitting, no
-/// joins: the loop runs as a plain loop on the caller's thread).
-fn piece() -> usize {
-    if rayon::current_num_threads() == 1 {
+/// Fewer grains than this run their per-grain loops on one thread: waking another
+/// worker costs more than it saves (settle.json, 1,500 grains: 8.3 s on two threads with
+/// 1,024-grain pieces, 4.7 s on one). The same threshold decides the engine's force loop.
+pub const PARALLEL_MIN_GRAINS: usize = 4096;
+
+/// Grains per rayon piece: 1024, or all of them on a one-thread pool or a small scene (no
+/// splitting, no joins: the loop runs as a plain loop on the caller's thread).
+fn piece(n: usize) -> usize {
+    if rayon::current_num_threads() == 1 || n < PARALLEL_MIN_GRAINS {
         usize::MAX
     } else {
         1024
@@ -48,12 +53,13 @@ impl VelocityVerlet {
     /// Steps 1–2: half kick and drift; prepares the predicted velocities. Per grain, so it
     /// runs on the current rayon pool with the same result for any number of threads.
     pub fn kick_drift(&self, s: &mut GrainState) {
+        let piece = piece(s.len());
         let (dt, h, g) = (self.dt, 0.5 * self.dt, self.gravity);
         s.x.par_iter_mut()
             .zip(s.v.par_iter_mut())
             .zip(s.v_pred.par_iter_mut())
             .zip(s.f.par_iter().zip(s.mass.par_iter()))
-            .with_min_len(piece())
+            .with_min_len(piece)
             .for_each(|(((x, v), vp), (f, m))| {
                 let a = *f / *m + g;
                 let v_half = *v + h * a;
@@ -73,7 +79,7 @@ impl VelocityVerlet {
                     .zip(s.inertia.par_iter())
                     .zip(s.rotation_locked.par_iter()),
             )
-            .with_min_len(piece())
+            .with_min_len(piece)
             .for_each(|(((w, wp), q), ((t, inertia), locked))| {
                 if *locked {
                     *wp = *w;
@@ -95,6 +101,7 @@ impl VelocityVerlet {
 
     /// Step 4: the second half kick with the new forces; advances the clock.
     pub fn kick(&self, s: &mut GrainState) {
+        let piece = piece(s.len());
         let (h, g) = (0.5 * self.dt, self.gravity);
         s.v.par_iter_mut()
             .zip(
@@ -102,7 +109,7 @@ impl VelocityVerlet {
                     .zip(s.impulse.par_iter())
                     .zip(s.mass.par_iter()),
             )
-            .with_min_len(piece())
+            .with_min_len(piece)
             .for_each(|(v, ((f, j), m))| *v += h * (*f / *m + g) + *j / *m);
         s.step += 1;
         s.time = s.step as f64 * self.dt;
@@ -115,7 +122,7 @@ impl VelocityVerlet {
                     .zip(s.inertia.par_iter())
                     .zip(s.rotation_locked.par_iter()),
             )
-            .with_min_len(piece())
+            .with_min_len(piece)
             .for_each(|(w, ((t, inertia), locked))| {
                 if !*locked {
                     *w += h * (*t / *inertia);

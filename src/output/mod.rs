@@ -1,12 +1,15 @@
 //! Outputs of a run: the run record, the summary table and particle snapshots. Every
 //! whole file is written atomically (temporary file, fsync, rename), so a file that is
-//! there is complete; the summary table grows by whole flushed rows.
+//! there is complete; the summary table grows by whole flushed rows. Particle snapshots go
+//! through a writer thread ([`BackgroundWriter`]), so a run does not wait for the disk.
 
 mod atomic;
+mod background;
 mod particles;
 pub mod plot;
 mod summary;
 
 pub use atomic::{OutputError, write_atomic};
-pub use particles::write_particles;
+pub use background::BackgroundWriter;
+pub use particles::{particles_csv, write_particles};
 pub use summary::{SummaryRow, SummaryWriter};

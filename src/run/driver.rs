@@ -14,7 +14,9 @@ use crate::backend::kernel::kernel_backend;
 use crate::backend::rapier::rapier_backend;
 use crate::contact::PairTable;
 use crate::model::Model;
-use crate::output::{OutputError, SummaryRow, SummaryWriter, write_atomic, write_particles};
+use crate::output::{
+    BackgroundWriter, OutputError, SummaryRow, SummaryWriter, particles_csv, write_atomic,
+};
 
 /// Which backend finds the contacts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -130,33 +132,42 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
     let mut frame = 0usize;
     let (mut ke_peak, mut ke_now) = (0.0f64, 0.0f64);
     let mut instability = None;
+    let mut writer = BackgroundWriter::new();
     let mut output = |sim: &Simulation, frame: &mut usize| -> Result<f64, OutputError> {
         let row = summary_row(sim, model);
         summary.write(&row)?;
         if model.control.write_particles {
-            write_particles(
-                &dir.join("particles").join(format!("{:06}.csv", *frame)),
-                &sim.state,
+            writer.write(
+                dir.join("particles").join(format!("{:06}.csv", *frame)),
+                particles_csv(&sim.state).into_bytes(),
             )?;
         }
         *frame += 1;
         Ok(row.ke_trans_j + row.ke_rot_j)
     };
     ke_peak = ke_peak.max(output(&sim, &mut frame)?);
-    for n in 1..=steps {
-        sim.step();
-        if let Some(bad) = guard::check(&sim.state, &sim.stats(), dt.dt_s, dt.limits.stability_s) {
-            instability = Some(bad);
-            break;
+    // the whole loop on the backend's threads: no thread hand-off per step
+    sim.in_pool(|sim| -> Result<(), OutputError> {
+        for n in 1..=steps {
+            sim.step();
+            if let Some(bad) =
+                guard::check(&sim.state, &sim.stats(), dt.dt_s, dt.limits.stability_s)
+            {
+                instability = Some(bad);
+                break;
+            }
+            if n % every == 0 || n == steps {
+                ke_now = output(sim, &mut frame)?;
+                ke_peak = ke_peak.max(ke_now);
+                bar.set_position(n);
+                bar.set_message(format!("t = {:.4} s", sim.state.time));
+            }
         }
-        if n % every == 0 || n == steps {
-            ke_now = output(&sim, &mut frame)?;
-            ke_peak = ke_peak.max(ke_now);
-            bar.set_position(n);
-            bar.set_message(format!("t = {:.4} s", sim.state.time));
-        }
-    }
+        Ok(())
+    })?;
     bar.finish_and_clear();
+    drop(output);
+    writer.finish()?;
     let report = RunReport {
         status: if instability.is_some() {
             "unstable"

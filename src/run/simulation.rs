@@ -62,14 +62,30 @@ impl Simulation {
         sim
     }
 
-    /// Advance one time step.
+    /// Advance one time step (on the backend's threads).
     pub fn step(&mut self) {
-        let (integrator, state) = (self.integrator, &mut self.state);
-        self.backend.install(&mut || integrator.kick_drift(state));
+        match self.backend.pool() {
+            Some(pool) => pool.install(|| self.step_here()),
+            None => self.step_here(),
+        }
+    }
+
+    fn step_here(&mut self) {
+        let integrator = self.integrator;
+        integrator.kick_drift(&mut self.state);
         self.backend
             .compute_forces(&mut self.state, &mut self.interactions);
-        let state = &mut self.state;
-        self.backend.install(&mut || integrator.kick(state));
+        integrator.kick(&mut self.state);
+    }
+
+    /// Run `f` with this simulation on the backend's threads. Steps taken inside hand no
+    /// work between threads (each `step` otherwise enters the pool once, which costs a
+    /// thread wake-up per step: much of a small scene's step on a busy machine).
+    pub fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Simulation) -> R + Send) -> R {
+        match self.backend.pool() {
+            Some(pool) => pool.install(|| f(self)),
+            None => f(self),
+        }
     }
 
     /// Counters of the last force evaluation.

@@ -19,9 +19,12 @@ mod walls;
 pub use neighbours::NeighbourList;
 pub use walls::{AnalyticWall, NearWalls, analytic_walls};
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
 use crate::backend::Backend;
+use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats};
 use crate::math::Vec3;
 use crate::model::Model;
@@ -70,7 +73,7 @@ pub struct Engine<S: Search> {
     list: NeighbourList,
     walls: Vec<AnalyticWall>,
     near: NearWalls,
-    pool: rayon::ThreadPool,
+    pool: Arc<rayon::ThreadPool>,
     step: u64,
     scratch: Scratch,
     wall_out: Vec<(GrainForces, StepStats)>,
@@ -89,12 +92,12 @@ impl<S: Search> Engine<S> {
             walls: analytic_walls(model),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
-            pool: pool.build().unwrap_or_else(|_| {
+            pool: Arc::new(pool.build().unwrap_or_else(|_| {
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(1)
                     .build()
                     .expect("one thread")
-            }),
+            })),
             step: 0,
             scratch: Scratch::default(),
             wall_out: Vec::new(),
@@ -133,13 +136,13 @@ impl<S: Search> Backend for Engine<S> {
         self.search.name()
     }
 
-    fn install(&self, f: &mut (dyn FnMut() + Send)) {
-        self.pool.install(f)
+    fn pool(&self) -> Option<Arc<rayon::ThreadPool>> {
+        Some(Arc::clone(&self.pool))
     }
 
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         self.step += 1;
-        if self.threads() == 1 {
+        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
             self.forces_serial(s, ia);
         } else {
             self.forces_parallel(s, ia);

@@ -12,7 +12,7 @@ pub use hertz_mindlin::{HertzMindlin, TSUJI};
 pub use linear::LinearSpringDashpot;
 pub use walton_braun::WaltonBraun;
 
-use super::{ContactState, Kinematics, PairGeometry};
+use super::{ContactScale, ContactState, Kinematics, PairGeometry};
 
 /// What a normal law returns.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,10 +53,23 @@ impl NormalLaw {
     /// Normal force for the contact.
     #[inline]
     pub fn force(&self, g: &PairGeometry, k: &Kinematics, s: &mut ContactState) -> NormalForce {
+        self.force_scaled(g, k, &ContactScale::new(g, k.overlap), s)
+    }
+
+    /// [`Self::force`] with the contact's Hertzian scale already taken (`PairLaw` shares it
+    /// with the tangential law).
+    #[inline]
+    pub fn force_scaled(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        c: &ContactScale,
+        s: &mut ContactState,
+    ) -> NormalForce {
         match self {
             NormalLaw::Linear(l) => l.force(g, k),
             NormalLaw::Hertz(l) => l.force(g, k),
-            NormalLaw::HertzMindlin(l) => l.force(g, k),
+            NormalLaw::HertzMindlin(l) => l.force(k, c),
             NormalLaw::WaltonBraun(l) => l.force(k, s),
             NormalLaw::Generalized(l) => l.force(k),
         }

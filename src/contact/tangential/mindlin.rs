@@ -4,7 +4,7 @@
 //! k_t = 8 G* √(R* δ), F_t = −k_t ξ − 2√(5/6) ζ √(k_t m*) v_t (N; G* in Pa, R*, δ, ξ in m),
 //! 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂; capped by Coulomb friction.
 
-use crate::contact::PairGeometry;
+use crate::contact::ContactScale;
 use crate::contact::normal::TSUJI;
 
 /// Mindlin parameters of a material pair.
@@ -14,13 +14,24 @@ pub struct Mindlin {
     pub g_star: f64,
     /// Damping ratio ζ (the normal law's).
     pub zeta: f64,
+    /// 2 √(5/6) ζ √(8 G*): c_t is this times √(a m*) (√Pa).
+    pub damping: f64,
 }
 
 impl Mindlin {
-    /// (k_t, c_t) for the contact at overlap δ.
+    /// The parameters for G* (Pa) and ζ.
+    pub fn new(g_star: f64, zeta: f64) -> Self {
+        Mindlin {
+            g_star,
+            zeta,
+            damping: TSUJI * zeta * (8.0 * g_star).sqrt(),
+        }
+    }
+
+    /// (k_t, c_t) at the contact's Hertzian scale `c` (a = √(R* δ)):
+    /// √(k_t m*) = √(8 G*) √(a m*).
     #[inline]
-    pub fn stiffness(&self, g: &PairGeometry, overlap: f64) -> (f64, f64) {
-        let kt = 8.0 * self.g_star * (g.r_eff * overlap).sqrt();
-        (kt, TSUJI * self.zeta * (kt * g.m_eff).sqrt())
+    pub fn stiffness(&self, c: &ContactScale) -> (f64, f64) {
+        (8.0 * self.g_star * c.a, self.damping * c.q)
     }
 }

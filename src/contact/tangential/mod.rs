@@ -15,7 +15,7 @@ pub use generalized::GeneralizedTangential;
 pub use mindlin::Mindlin;
 pub use spring::LinearSpring;
 
-use super::{ContactState, Kinematics, PairGeometry};
+use super::{ContactScale, ContactState, Kinematics, PairGeometry};
 use crate::math::Vec3;
 
 /// The tangential law of a material pair.
@@ -58,10 +58,26 @@ impl TangentialLaw {
         friction: &Coulomb,
         s: &mut ContactState,
     ) -> Vec3 {
+        let c = ContactScale::new(g, k.overlap);
+        self.force_scaled(g, k, &c, fn_n, friction, s)
+    }
+
+    /// [`Self::force`] with the contact's Hertzian scale already taken (`PairLaw` shares it
+    /// with the normal law).
+    #[inline]
+    pub fn force_scaled(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        c: &ContactScale,
+        fn_n: f64,
+        friction: &Coulomb,
+        s: &mut ContactState,
+    ) -> Vec3 {
         let spring = match self {
             TangentialLaw::None => return Vec3::ZERO,
             TangentialLaw::Spring(l) => l.stiffness(g),
-            TangentialLaw::Mindlin(l) => l.stiffness(g, k.overlap),
+            TangentialLaw::Mindlin(l) => l.stiffness(c),
             TangentialLaw::Generalized(_) => (0.0, 0.0),
         };
         s.xi = rotate_into_plane(s.xi, k.normal) + k.dxi_t;

@@ -166,7 +166,6 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
         Ok(())
     })?;
     bar.finish_and_clear();
-    drop(output);
     writer.finish()?;
     let report = RunReport {
         status: if instability.is_some() {

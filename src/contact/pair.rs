@@ -115,6 +115,8 @@ pub fn effective_shear(a: &Material, b: &Material) -> f64 {
 pub struct PairTable {
     n: usize,
     laws: Vec<PairLaw>,
+    /// Some pair's rolling law reads the rolling inertia.
+    roll_inertia: bool,
 }
 
 impl PairTable {
@@ -128,7 +130,12 @@ impl PairTable {
                 laws.push(Self::pair_law(model, a as u16, b as u16));
             }
         }
-        PairTable { n, laws }
+        let roll_inertia = laws.iter().any(|l| l.rolling.uses_inertia());
+        PairTable {
+            n,
+            laws,
+            roll_inertia,
+        }
     }
 
     /// Every pair law [pruned](PairLaw::pruned).
@@ -136,7 +143,15 @@ impl PairTable {
         for l in &mut self.laws {
             *l = l.pruned();
         }
+        self.roll_inertia = self.laws.iter().any(|l| l.rolling.uses_inertia());
         self
+    }
+
+    /// Whether some pair's rolling law reads the rolling inertia (else a grain pair's
+    /// contact need not load the grains' moments of inertia).
+    #[inline]
+    pub fn uses_roll_inertia(&self) -> bool {
+        self.roll_inertia
     }
 
     /// The law of materials `a` and `b`.

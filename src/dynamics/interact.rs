@@ -89,6 +89,19 @@ pub struct GrainForces {
 /// The contact of grains i and j, if they overlap.
 #[inline]
 pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPair> {
+    grain_pair_for(s, i, j, dt, true)
+}
+
+/// [`grain_pair`], with `roll_inertia` left at 0 unless `roll` (no rolling law reads it:
+/// the grains' moments of inertia are then not loaded at all).
+#[inline]
+pub fn grain_pair_for(
+    s: &GrainState,
+    i: usize,
+    j: usize,
+    dt: f64,
+    roll: bool,
+) -> Option<GrainPair> {
     let d = s.x[j] - s.x[i];
     let (ri, rj) = (s.radius[i], s.radius[j]);
     let dist2 = d.length_squared();
@@ -127,7 +140,11 @@ pub fn grain_pair(s: &GrainState, i: usize, j: usize, dt: f64) -> Option<GrainPa
     Some(GrainPair {
         kin,
         geo,
-        roll_inertia: (s.inertia[i] + mi * ri * ri, s.inertia[j] + mj * rj * rj),
+        roll_inertia: if roll {
+            (s.inertia[i] + mi * ri * ri, s.inertia[j] + mj * rj * rj)
+        } else {
+            (0.0, 0.0)
+        },
         arms: (ai, aj),
         overlap_over_d: overlap / (2.0 * ri.min(rj)),
     })

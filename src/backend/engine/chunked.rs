@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::neighbours::{Entry, NeighbourList};
 use crate::contact::{ContactState, PairTable};
-use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair};
+use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_for};
 use crate::math::Vec3;
 
 /// The output of a cross pair (evaluated before the chunks that use it).
@@ -40,7 +40,7 @@ pub(super) fn eval_entry(
     correct: bool,
 ) -> Option<(PairForces, f64)> {
     let (i, j) = (e.i as usize, e.j as usize);
-    match grain_pair(s, i, j, dt) {
+    match grain_pair_for(s, i, j, dt, laws.uses_roll_inertia()) {
         Some(c) => {
             let law = laws.get(s.material[i], s.material[j]);
             let p = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);

@@ -3,6 +3,7 @@
 use super::Needs;
 use crate::backend::Backend;
 use crate::contact::PairTable;
+use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 use crate::model::Model;
@@ -64,27 +65,40 @@ impl Simulation {
 
     /// Advance one time step (on the backend's threads).
     pub fn step(&mut self) {
+        let integrator = self.integrator;
         match self.backend.pool() {
-            Some(pool) => pool.install(|| self.step_here()),
-            None => self.step_here(),
+            Some(pool) => {
+                let state = &mut self.state;
+                pool.install(|| integrator.kick_drift(state));
+                self.backend
+                    .compute_forces(&mut self.state, &mut self.interactions);
+                let state = &mut self.state;
+                pool.install(|| integrator.kick(state));
+            }
+            None => {
+                integrator.kick_drift(&mut self.state);
+                self.backend
+                    .compute_forces(&mut self.state, &mut self.interactions);
+                integrator.kick(&mut self.state);
+            }
         }
     }
 
-    fn step_here(&mut self) {
-        let integrator = self.integrator;
-        integrator.kick_drift(&mut self.state);
-        self.backend
-            .compute_forces(&mut self.state, &mut self.interactions);
-        integrator.kick(&mut self.state);
-    }
-
-    /// Run `f` with this simulation on the backend's threads. Steps taken inside hand no
-    /// work between threads (each `step` otherwise enters the pool once, which costs a
-    /// thread wake-up per step: much of a small scene's step on a busy machine).
+    /// Run `f` (a loop of steps) with this simulation, entering the backend's threads once
+    /// for the whole of it when the steps run on one thread anyway (one worker, or fewer
+    /// than [`PARALLEL_MIN_GRAINS`] grains): each `step` would otherwise hand its work to
+    /// the pool and wait, a thread wake-up per step (settle.json: 9.3 s → 4.7 s). With
+    /// several workers at work the steps enter the pool one by one: a loop run on one of
+    /// the workers left the others asleep between the step's parallel parts, and two
+    /// threads ran slower than one (bed bench: 0.21 against 0.19 µs per particle-step).
     pub fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Simulation) -> R + Send) -> R {
         match self.backend.pool() {
-            Some(pool) => pool.install(|| f(self)),
-            None => f(self),
+            Some(pool)
+                if pool.current_num_threads() == 1 || self.state.len() < PARALLEL_MIN_GRAINS =>
+            {
+                pool.install(|| f(self))
+            }
+            _ => f(self),
         }
     }
 

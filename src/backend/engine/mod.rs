@@ -247,9 +247,16 @@ impl<S: Search> Engine<S> {
             let mut f = std::mem::take(&mut s.f);
             let mut t = std::mem::take(&mut s.t);
             let mut imp = std::mem::take(&mut s.impulse);
-            f.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
-            t.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
-            imp.par_iter_mut().for_each(|v| *v = Vec3::ZERO);
+            // one parallel region for the three (each region costs a wake-up of the others)
+            f.par_iter_mut()
+                .zip(t.par_iter_mut())
+                .zip(imp.par_iter_mut())
+                .with_min_len(4096)
+                .for_each(|((a, b), c)| {
+                    *a = Vec3::ZERO;
+                    *b = Vec3::ZERO;
+                    *c = Vec3::ZERO;
+                });
             let mut wall_stats = StepStats::default();
             for (&i, (g, w)) in near.grains.iter().zip(wall_out.iter()) {
                 let i = i as usize;

@@ -314,12 +314,8 @@ pub struct SpeedRow {
 impl SpeedRow {
     /// The row of a mixdem run, with its ratio to LIGGGHTS's cost `liggghts_us` if known.
     pub fn from_run(r: &BenchRun, liggghts_us: Option<f64>) -> Self {
-        let backend = match r.backend {
-            BackendKind::Kernel => "kernel",
-            BackendKind::Rapier => "rapier",
-        };
         SpeedRow {
-            backend: backend.into(),
+            backend: r.backend.name().into(),
             threads: r.threads,
             us_per_particle_step: r.us_per_particle_step,
             ratio_vs_liggghts: liggghts_us.map(|l| r.us_per_particle_step / l),

@@ -123,12 +123,6 @@ impl<S: Search> Engine<S> {
     pub fn listed_pairs(&self) -> usize {
         self.list.entries.len()
     }
-
-    /// Heap bytes held by the neighbour list, the wall contacts and the search's own
-    /// structures the engine knows of (for memory reports).
-    pub fn heap_bytes(&self) -> usize {
-        self.list.heap_bytes() + self.near.heap_bytes()
-    }
 }
 
 impl<S: Search> Backend for Engine<S> {

@@ -80,19 +80,6 @@ impl NeighbourList {
             }
     }
 
-    /// Heap bytes held (for memory reports).
-    pub fn heap_bytes(&self) -> usize {
-        use std::mem::size_of;
-        self.entries.capacity() * size_of::<Entry>()
-            + self.out.capacity() * size_of::<CrossOut>()
-            + (self.own.capacity()
-                + self.rev_start.capacity()
-                + self.rev.capacity()
-                + self.slot.capacity())
-                * 4
-            + self.x_ref.capacity() * size_of::<Vec3>()
-    }
-
     /// Rebuild from the candidates of `search`: keep the pairs closer than
     /// r_i + r_j + skin, sort them by (i, j) and carry the histories of the pairs that
     /// stay listed.

@@ -184,19 +184,6 @@ impl NearWalls {
             Err(_) => Vec::new(),
         }
     }
-
-    /// Heap bytes held (for memory reports).
-    pub fn heap_bytes(&self) -> usize {
-        use std::mem::size_of;
-        (self.grains.capacity() + self.start.capacity()) * 4
-            + self.walls.capacity() * 2
-            + self.slots.capacity() * size_of::<Vec<WallSlot>>()
-            + self
-                .slots
-                .iter()
-                .map(|v| v.capacity() * size_of::<WallSlot>())
-                .sum::<usize>()
-    }
 }
 
 /// Whether one of the triangles `tris` of `mesh` comes within `reach` of `c` (a search

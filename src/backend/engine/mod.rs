@@ -17,7 +17,7 @@ mod neighbours;
 mod walls;
 
 pub use neighbours::NeighbourList;
-pub use walls::{AnalyticWall, NearWalls, analytic_walls};
+pub use walls::{EngineWall, NearWalls, engine_walls};
 
 use std::sync::Arc;
 
@@ -71,7 +71,7 @@ pub fn default_skin(model: &Model) -> f64 {
 pub struct Engine<S: Search> {
     search: S,
     list: NeighbourList,
-    walls: Vec<AnalyticWall>,
+    walls: Vec<EngineWall>,
     near: NearWalls,
     pool: Arc<rayon::ThreadPool>,
     step: u64,
@@ -89,7 +89,7 @@ impl<S: Search> Engine<S> {
         Engine {
             search,
             list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
-            walls: analytic_walls(model),
+            walls: engine_walls(model),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
             pool: Arc::new(pool.build().unwrap_or_else(|_| {
@@ -276,7 +276,7 @@ impl<S: Search> Engine<S> {
 fn refresh<S: Search>(
     list: &mut NeighbourList,
     near: &mut NearWalls,
-    walls: &[AnalyticWall],
+    walls: &[EngineWall],
     search: &mut S,
     s: &GrainState,
     parallel: bool,

@@ -18,7 +18,7 @@ use crate::math::Vec3;
 use crate::model::{Model, WallShape};
 
 /// A wall as the engine evaluates it.
-pub enum AnalyticWall {
+pub enum EngineWall {
     /// Plane through `point` with unit `normal` to the grains' side.
     Plane {
         /// A point of the plane.
@@ -38,19 +38,19 @@ pub enum AnalyticWall {
 }
 
 /// The walls of a model as the engine evaluates them.
-pub fn analytic_walls(model: &Model) -> Vec<AnalyticWall> {
+pub fn engine_walls(model: &Model) -> Vec<EngineWall> {
     model
         .walls
         .iter()
         .map(|w| match &w.shape {
-            WallShape::Plane { point, normal } => AnalyticWall::Plane {
+            WallShape::Plane { point, normal } => EngineWall::Plane {
                 point: *point,
                 normal: *normal,
             },
             WallShape::Cylinder { .. } => {
-                AnalyticWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
+                EngineWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
             }
-            WallShape::Mesh { mesh, .. } => AnalyticWall::Mesh {
+            WallShape::Mesh { mesh, .. } => EngineWall::Mesh {
                 mesh: mesh.clone(),
                 topo: MeshTopology::new(mesh),
             },
@@ -78,7 +78,7 @@ impl NearWalls {
     /// Rebuild for the current positions, carrying the histories of grains that stay near.
     pub fn rebuild<S: Search>(
         &mut self,
-        walls: &[AnalyticWall],
+        walls: &[EngineWall],
         search: &S,
         s: &GrainState,
         skin: f64,
@@ -104,15 +104,15 @@ impl NearWalls {
                     let (c, reach) = (s.x[i], s.radius[i] + skin);
                     for (w, wall) in walls.iter().enumerate() {
                         let close = match wall {
-                            AnalyticWall::Plane { point, normal } => {
+                            EngineWall::Plane { point, normal } => {
                                 (c - *point).dot(*normal) < reach
                             }
-                            AnalyticWall::Cylinder(cyl) => {
+                            EngineWall::Cylinder(cyl) => {
                                 tmp.clear();
                                 cyl.contacts(c, reach, tmp);
                                 !tmp.is_empty()
                             }
-                            AnalyticWall::Mesh { mesh, .. } => {
+                            EngineWall::Mesh { mesh, .. } => {
                                 search.may_touch_mesh(w, i) && {
                                     search.triangles(w, c, reach, tris);
                                     within(mesh, tris, c, reach)
@@ -216,7 +216,7 @@ pub struct Scratch {
 /// Settings of a wall evaluation.
 pub struct WallPass<'a, S> {
     /// Walls.
-    pub walls: &'a [AnalyticWall],
+    pub walls: &'a [EngineWall],
     /// The search that gives a mesh's candidate triangles.
     pub search: &'a S,
     /// Wall materials.
@@ -251,12 +251,12 @@ impl<S: Search> WallPass<'_, S> {
         for &w in near {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
             match wall {
-                AnalyticWall::Plane { point, normal } => {
+                EngineWall::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(c, r, *point, *normal) {
                         self.one(s, i, w, &pc, Vec3::ZERO, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                AnalyticWall::Cylinder(cyl) => {
+                EngineWall::Cylinder(cyl) => {
                     scr.analytic.clear();
                     cyl.contacts(c, r, &mut scr.analytic);
                     for pc in &scr.analytic {
@@ -264,7 +264,7 @@ impl<S: Search> WallPass<'_, S> {
                         self.one(s, i, w, pc, v, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                AnalyticWall::Mesh { mesh, topo } => {
+                EngineWall::Mesh { mesh, topo } => {
                     self.search.triangles(w, c, r, &mut scr.tris);
                     scr.mesh.clear();
                     sphere_mesh_contacts(c, r, mesh, topo, &scr.tris, &mut scr.mesh);

@@ -39,9 +39,7 @@ impl PairLaw {
         s: &mut ContactState,
     ) -> ContactOutput {
         // the Hertzian scale, once, for the laws that use it
-        let hertzian = matches!(self.normal, NormalLaw::HertzMindlin(_))
-            || matches!(self.tangential, TangentialLaw::Mindlin(_));
-        let c = if hertzian {
+        let c = if self.normal.uses_scale() || self.tangential.uses_scale() {
             ContactScale::new(g, k.overlap)
         } else {
             ContactScale::default()

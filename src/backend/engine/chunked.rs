@@ -140,11 +140,11 @@ pub(super) fn pairs_chunked(
         list.chunked_for = Some((list.builds, n_chunks));
     }
     // each chunk's cross pairs have consecutive output slots from its first one
-    let cuts_o = list.slot_cuts.clone();
     let NeighbourList {
         entries,
         out,
         slot,
+        slot_cuts: cuts_o,
         own,
         rev_start,
         rev,
@@ -153,7 +153,7 @@ pub(super) fn pairs_chunked(
     // 2. cross pairs into their outputs
     let cross_stats = split_at(entries, &cuts_e)
         .into_par_iter()
-        .zip(split_at(out, &cuts_o).into_par_iter())
+        .zip(split_at(out, cuts_o).into_par_iter())
         .zip(chunk_of_end.par_iter())
         .map(|((es, os), &g_hi)| {
             let mut st = StepStats::default();

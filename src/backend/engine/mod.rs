@@ -104,11 +104,6 @@ impl<S: Search> Engine<S> {
         }
     }
 
-    /// The contact search.
-    pub fn search(&self) -> &S {
-        &self.search
-    }
-
     /// Threads in use.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()

@@ -115,11 +115,6 @@ impl RapierSearch {
         }
     }
 
-    /// Grain–grain box pairs the broad phase holds now.
-    pub fn candidate_pairs(&self) -> usize {
-        self.grain_pairs.len()
-    }
-
     fn owner(&self, h: ColliderHandle) -> Owner {
         self.owners[h.into_raw_parts().0 as usize]
     }

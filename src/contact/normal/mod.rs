@@ -106,6 +106,12 @@ impl NormalLaw {
         }
     }
 
+    /// Whether [`Self::force_scaled`] reads the contact's Hertzian scale.
+    #[inline]
+    pub fn uses_scale(&self) -> bool {
+        matches!(self, NormalLaw::HertzMindlin(_))
+    }
+
     /// Damping ratio of the law's dashpot, 0 if none (for the time-step limit).
     pub fn damping_ratio(&self) -> f64 {
         match self {

@@ -62,6 +62,12 @@ impl TangentialLaw {
         self.force_scaled(g, k, &c, fn_n, friction, s)
     }
 
+    /// Whether [`Self::force_scaled`] reads the contact's Hertzian scale.
+    #[inline]
+    pub fn uses_scale(&self) -> bool {
+        matches!(self, TangentialLaw::Mindlin(_))
+    }
+
     /// [`Self::force`] with the contact's Hertzian scale already taken (`PairLaw` shares it
     /// with the normal law).
     #[inline]

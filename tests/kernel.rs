@@ -88,6 +88,60 @@ fn bit_identical_for_any_thread_count() {
     }
 }
 
+/// Scenes of at least `PARALLEL_MIN_GRAINS` grains on several threads run whole runs of
+/// steps as one team (`Simulation::advance`), and step by step through the per-step
+/// parallel path otherwise. Both are bit-identical to one thread stepping one at a time,
+/// across list rebuilds in the middle of a run and for runs of uneven lengths.
+#[test]
+fn team_runs_and_parallel_steps_match_one_thread_to_the_bit() {
+    use mixdem::dynamics::integrator::PARALLEL_MIN_GRAINS;
+    // 4,335 grains, thrown at up to 2 m/s: over the threshold, and moving past half the
+    // skin within the run
+    let m = small_bed(17, 15, 0.01, 2.0, 7);
+    assert!(m.grains.len() >= PARALLEL_MIN_GRAINS);
+    let dt = auto_dt(&m);
+    let steps = 600u64;
+    for backend in [BackendKind::Kernel, BackendKind::Rapier] {
+        let mut a = sim_on(&m, backend, dt, 1);
+        let mut per_step = sim_on(&m, backend, dt, 2);
+        let mut teams = [sim_on(&m, backend, dt, 2), sim_on(&m, backend, dt, 3)];
+        let x0 = a.state.x.clone();
+        for _ in 0..steps {
+            a.step();
+            per_step.step();
+        }
+        for b in teams.iter_mut() {
+            let mut n = 0;
+            while n < steps {
+                n += b.advance(37.min(steps - n), None);
+            }
+        }
+        let moved = a
+            .state
+            .x
+            .iter()
+            .zip(&x0)
+            .map(|(x, x0)| (*x - *x0).length())
+            .fold(0.0, f64::max);
+        assert!(
+            moved > 0.1 * 0.01,
+            "{backend:?}: some grain must move past half the skin (0.1 d) to rebuild the \
+             list mid-run; moved {moved:e} m in {steps} steps of {dt:e} s"
+        );
+        assert!(a.stats().grain_contacts > 300, "{:?}", a.stats());
+        assert_same(
+            &a,
+            &per_step,
+            &format!("{backend:?}, per-step parallel path"),
+        );
+        for (k, b) in teams.iter().enumerate() {
+            assert_same(&a, b, &format!("{backend:?}, team of {}", k + 2));
+            assert_eq!(a.state.step, b.state.step);
+            assert_eq!(a.state.time.to_bits(), b.state.time.to_bits());
+        }
+    }
+}
+
 /// The two backends list the same pairs (the engine keeps the candidates closer than
 /// r_i + r_j + skin, whichever search found them) and share the force loop, so their
 /// trajectories are identical to the bit: on planes, and on a mesh floor, where Rapier's

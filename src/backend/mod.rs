@@ -8,7 +8,8 @@ pub mod rapier;
 
 use std::sync::Arc;
 
-use crate::dynamics::{GrainState, Interactions};
+use crate::dynamics::{GrainState, Interactions, VelocityVerlet};
+pub use engine::StopTest;
 
 /// A way of finding every contact of the current positions and evaluating it.
 pub trait Backend: Send {
@@ -30,4 +31,22 @@ pub trait Backend: Send {
     /// The (wall, feature) keys of grain `i`'s wall contacts at the last evaluation
     /// (feature: the triangle of a mesh, the part of a cylinder; 0 for a plane).
     fn wall_features(&self, i: usize) -> Vec<(u32, u32)>;
+
+    /// Up to `n` whole steps of `integ` in one go on the backend's threads (which then
+    /// enter the work once, not once per step and phase); with a `stop` test, stops after
+    /// the first step it flags or that leaves a non-finite position or velocity. Returns
+    /// the steps taken; None where the backend steps only one at a time (the caller then
+    /// calls the integrator and [`Self::compute_forces`] itself). The results must be
+    /// bit-identical to stepping one at a time.
+    fn advance(
+        &mut self,
+        s: &mut GrainState,
+        ia: &mut Interactions,
+        integ: &VelocityVerlet,
+        n: u64,
+        stop: Option<StopTest<'_>>,
+    ) -> Option<u64> {
+        let _ = (s, ia, integ, n, stop);
+        None
+    }
 }

@@ -257,13 +257,9 @@ pub fn time_model(
     let mut sim = Simulation::new(model, make_backend(backend, model, threads), BED_DT_S);
     // on the backend's threads throughout, as `mixdem run` does
     let wall_s = sim.in_pool(|sim| {
-        for _ in 0..settle_steps {
-            sim.step();
-        }
+        sim.advance(settle_steps, None);
         let start = Instant::now();
-        for _ in 0..timed_steps {
-            sim.step();
-        }
+        sim.advance(timed_steps, None);
         start.elapsed().as_secs_f64()
     });
     let n = model.grains.len().max(1) as f64;

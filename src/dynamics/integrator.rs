@@ -54,21 +54,13 @@ impl VelocityVerlet {
     /// runs on the current rayon pool with the same result for any number of threads.
     pub fn kick_drift(&self, s: &mut GrainState) {
         let piece = piece(s.len());
-        let (dt, h, g) = (self.dt, 0.5 * self.dt, self.gravity);
         s.x.par_iter_mut()
             .zip(s.v.par_iter_mut())
             .zip(s.v_pred.par_iter_mut())
             .zip(s.f.par_iter().zip(s.mass.par_iter()))
             .with_min_len(piece)
-            .for_each(|(((x, v), vp), (f, m))| {
-                let a = *f / *m + g;
-                let v_half = *v + h * a;
-                *v = v_half;
-                *vp = v_half + h * a;
-                *x += dt * v_half;
-            });
-        let track = self.track_orientation;
-        if !(self.rotation || track) {
+            .for_each(|(((x, v), vp), (f, m))| self.drift(x, v, vp, *f, *m));
+        if !self.spins() {
             return;
         }
         s.w.par_iter_mut()
@@ -81,28 +73,72 @@ impl VelocityVerlet {
             )
             .with_min_len(piece)
             .for_each(|(((w, wp), q), ((t, inertia), locked))| {
-                if *locked {
-                    *wp = *w;
-                    return;
-                }
-                let alpha = *t / *inertia;
-                let w_half = *w + h * alpha;
-                *w = w_half;
-                *wp = w_half + h * alpha;
-                if track {
-                    let len = w_half.length();
-                    if len > 0.0 {
-                        let dq = Quat::from_axis_angle(w_half / len, len * dt);
-                        *q = (dq * *q).normalize();
-                    }
-                }
+                self.drift_spin(w, wp, q, *t, *inertia, *locked)
             });
+    }
+
+    /// Whether the rotational loops run (`rotation` or `track_orientation`).
+    #[inline]
+    pub fn spins(&self) -> bool {
+        self.rotation || self.track_orientation
+    }
+
+    /// Steps 1–2 for one grain's translation: v(n+½), the predicted v and the new x.
+    #[inline]
+    pub fn drift(&self, x: &mut Vec3, v: &mut Vec3, vp: &mut Vec3, f: Vec3, m: f64) {
+        let (h, a) = (0.5 * self.dt, f / m + self.gravity);
+        let v_half = *v + h * a;
+        *v = v_half;
+        *vp = v_half + h * a;
+        *x += self.dt * v_half;
+    }
+
+    /// Steps 1–2 for one grain's rotation: ω(n+½), the predicted ω and, if tracked, the
+    /// new orientation.
+    #[inline]
+    pub fn drift_spin(
+        &self,
+        w: &mut Vec3,
+        wp: &mut Vec3,
+        q: &mut Quat,
+        t: Vec3,
+        inertia: f64,
+        locked: bool,
+    ) {
+        if locked {
+            *wp = *w;
+            return;
+        }
+        let (h, alpha) = (0.5 * self.dt, t / inertia);
+        let w_half = *w + h * alpha;
+        *w = w_half;
+        *wp = w_half + h * alpha;
+        if self.track_orientation {
+            let len = w_half.length();
+            if len > 0.0 {
+                let dq = Quat::from_axis_angle(w_half / len, len * self.dt);
+                *q = (dq * *q).normalize();
+            }
+        }
+    }
+
+    /// Step 4 for one grain's translation.
+    #[inline]
+    pub fn kick_one(&self, v: &mut Vec3, f: Vec3, impulse: Vec3, m: f64) {
+        *v += 0.5 * self.dt * (f / m + self.gravity) + impulse / m;
+    }
+
+    /// Step 4 for one grain's rotation.
+    #[inline]
+    pub fn kick_spin(&self, w: &mut Vec3, t: Vec3, inertia: f64, locked: bool) {
+        if !locked {
+            *w += 0.5 * self.dt * (t / inertia);
+        }
     }
 
     /// Step 4: the second half kick with the new forces; advances the clock.
     pub fn kick(&self, s: &mut GrainState) {
         let piece = piece(s.len());
-        let (h, g) = (0.5 * self.dt, self.gravity);
         s.v.par_iter_mut()
             .zip(
                 s.f.par_iter()
@@ -110,10 +146,10 @@ impl VelocityVerlet {
                     .zip(s.mass.par_iter()),
             )
             .with_min_len(piece)
-            .for_each(|(v, ((f, j), m))| *v += h * (*f / *m + g) + *j / *m);
+            .for_each(|(v, ((f, j), m))| self.kick_one(v, *f, *j, *m));
         s.step += 1;
         s.time = s.step as f64 * self.dt;
-        if !(self.rotation || self.track_orientation) {
+        if !self.spins() {
             return;
         }
         s.w.par_iter_mut()
@@ -123,10 +159,6 @@ impl VelocityVerlet {
                     .zip(s.rotation_locked.par_iter()),
             )
             .with_min_len(piece)
-            .for_each(|(w, ((t, inertia), locked))| {
-                if !*locked {
-                    *w += h * (*t / *inertia);
-                }
-            });
+            .for_each(|(w, ((t, inertia), locked))| self.kick_spin(w, *t, *inertia, *locked));
     }
 }

@@ -13,6 +13,7 @@ use crate::backend::engine::EngineOptions;
 use crate::backend::kernel::kernel_backend;
 use crate::backend::rapier::rapier_backend;
 use crate::contact::PairTable;
+use crate::dynamics::StepStats;
 use crate::model::Model;
 use crate::output::{
     BackgroundWriter, OutputError, SummaryRow, SummaryWriter, particles_csv, write_atomic,
@@ -146,10 +147,14 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, RunError> {
         Ok(row.ke_trans_j + row.ke_rot_j)
     };
     ke_peak = ke_peak.max(output(&sim, &mut frame)?);
-    // the whole loop on the backend's threads: no thread hand-off per step
+    // the whole loop on the backend's threads: no thread hand-off per step; the steps
+    // between two outputs go in one call, which stops at the first step the guard flags
+    let flagged = |st: &StepStats| st.max_overlap_over_d > guard::MAX_OVERLAP_OVER_D;
     sim.in_pool(|sim| -> Result<(), OutputError> {
-        for n in 1..=steps {
-            sim.step();
+        let mut n = 0;
+        while n < steps {
+            let until = (n / every + 1) * every;
+            n += sim.advance(until.min(steps) - n, Some(&flagged));
             if let Some(bad) =
                 guard::check(&sim.state, &sim.stats(), dt.dt_s, dt.limits.stability_s)
             {

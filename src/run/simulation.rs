@@ -1,7 +1,7 @@
 //! A simulation: state, laws, integrator and a backend, stepped together.
 
 use super::Needs;
-use crate::backend::Backend;
+use crate::backend::{Backend, StopTest};
 use crate::contact::PairTable;
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
@@ -82,6 +82,33 @@ impl Simulation {
                 integrator.kick(&mut self.state);
             }
         }
+    }
+
+    /// Advance up to `n` steps; with a `stop` test, stop after the first step it flags
+    /// (on that step's statistics) or that leaves a non-finite position, velocity or spin.
+    /// Returns the steps taken. A backend that can (several threads, a large scene) runs
+    /// them as one team (`backend::engine::team`): bit-identical, with one hand-off to
+    /// the threads per call instead of several per step.
+    pub fn advance(&mut self, n: u64, stop: Option<StopTest<'_>>) -> u64 {
+        let integ = self.integrator;
+        if let Some(k) =
+            self.backend
+                .advance(&mut self.state, &mut self.interactions, &integ, n, stop)
+        {
+            return k;
+        }
+        for k in 1..=n {
+            self.step();
+            if let Some(test) = stop {
+                let s = &self.state;
+                let finite =
+                    |i: usize| s.x[i].is_finite() && s.v[i].is_finite() && s.w[i].is_finite();
+                if test(&self.interactions.stats) || !(0..s.len()).all(finite) {
+                    return k;
+                }
+            }
+        }
+        n
     }
 
     /// Run `f` (a loop of steps) with this simulation, entering the backend's threads once

@@ -117,6 +117,167 @@ fn split_at<'a, T>(mut v: &'a mut [T], cuts: &[usize]) -> Vec<&'a mut [T]> {
     out
 }
 
+/// The chunks of the current list build: grain bounds and the entry and cross-slot cuts.
+pub(super) struct Layout {
+    /// Grain ranges `bounds[c]..bounds[c + 1]`.
+    pub bounds: Vec<usize>,
+    /// Entry index where each chunk but the first starts.
+    pub cuts_e: Vec<usize>,
+}
+
+impl Layout {
+    /// Cut `list` into `n_chunks` chunks; numbers its cross pairs for that cut once per
+    /// build.
+    pub fn new(list: &mut NeighbourList, n_chunks: usize) -> Layout {
+        let bounds = chunk_bounds(&list.own, n_chunks);
+        let cuts_e = bounds[1..bounds.len() - 1]
+            .iter()
+            .map(|&g| list.own[g] as usize)
+            .collect();
+        if list.chunked_for != Some((list.builds, n_chunks)) {
+            assign_cross_slots(list, &bounds);
+            list.chunked_for = Some((list.builds, n_chunks));
+        }
+        Layout { bounds, cuts_e }
+    }
+
+    /// Number of chunks.
+    pub fn len(&self) -> usize {
+        self.bounds.len() - 1
+    }
+
+    /// Entries of chunk `c` (of `total` entries).
+    pub fn entries(&self, c: usize, total: usize) -> std::ops::Range<usize> {
+        let lo = if c == 0 { 0 } else { self.cuts_e[c - 1] };
+        lo..self.cuts_e.get(c).copied().unwrap_or(total)
+    }
+}
+
+/// The read-only parts of the list a chunk's gather needs.
+#[derive(Clone, Copy)]
+pub(super) struct Index<'a> {
+    pub own: &'a [u32],
+    pub rev_start: &'a [u32],
+    pub rev: &'a [u32],
+    pub slot: &'a [u32],
+}
+
+/// Step 2 for one chunk: its cross entries `es` (the second grain at or past `g_hi`) into
+/// their outputs `os`, in order.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn cross_chunk(
+    es: &mut [Entry],
+    os: &mut [CrossOut],
+    g_hi: usize,
+    s: &GrainState,
+    laws: &PairTable,
+    dt: f64,
+    correct: bool,
+) -> StepStats {
+    let mut st = StepStats::default();
+    let mut m = 0;
+    for e in es.iter_mut() {
+        if e.j as usize >= g_hi {
+            let o = &mut os[m];
+            m += 1;
+            match eval_entry(s, e, laws, dt, correct) {
+                Some((p, ov)) => {
+                    *o = CrossOut {
+                        active: true,
+                        forces: p,
+                    };
+                    st.grain_contacts += 1;
+                    st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
+                }
+                None => o.active = false,
+            }
+        }
+    }
+    st
+}
+
+/// Step 3 for one chunk, grains `g_lo..g_hi` with forces `fc`, `tc`, `ic` and entries
+/// `es`: the cross pairs of earlier chunks where its grains are second (from `out`), then
+/// its own entries in order.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn gather_chunk(
+    es: &mut [Entry],
+    fc: &mut [Vec3],
+    tc: &mut [Vec3],
+    ic: &mut [Vec3],
+    (g_lo, g_hi): (usize, usize),
+    idx: Index<'_>,
+    out: &[CrossOut],
+    s: &GrainState,
+    laws: &PairTable,
+    dt: f64,
+    correct: bool,
+) -> StepStats {
+    let e_lo = idx.own[g_lo] as usize;
+    let mut st = StepStats::default();
+    for g in g_lo..g_hi {
+        for &k in &idx.rev[idx.rev_start[g] as usize..idx.rev_start[g + 1] as usize] {
+            let k = k as usize;
+            if k >= e_lo {
+                break; // entries of this chunk come next, in the walk below
+            }
+            let o = &out[idx.slot[k] as usize];
+            if o.active {
+                let (l, o) = (g - g_lo, &o.forces);
+                fc[l] -= o.force_i;
+                tc[l] += o.torque_j;
+                ic[l] -= o.impulse_i;
+            }
+        }
+    }
+    for (k, e) in es.iter_mut().enumerate() {
+        let (i, j) = (e.i as usize - g_lo, e.j as usize);
+        if j >= g_hi {
+            if e.active {
+                let o = &out[idx.slot[e_lo + k] as usize].forces;
+                fc[i] += o.force_i;
+                tc[i] += o.torque_i;
+                ic[i] += o.impulse_i;
+            }
+        } else if let Some((p, ov)) = eval_entry(s, e, laws, dt, correct) {
+            let j = j - g_lo;
+            fc[i] += p.force_i;
+            fc[j] -= p.force_i;
+            tc[i] += p.torque_i;
+            tc[j] += p.torque_j;
+            ic[i] += p.impulse_i;
+            ic[j] -= p.impulse_i;
+            st.grain_contacts += 1;
+            st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
+        }
+    }
+    st
+}
+
+/// The list split for a chunked evaluation: entries and cross outputs (mutable), the
+/// read-only index and the cross-slot cuts.
+pub(super) fn parts(
+    list: &mut NeighbourList,
+) -> (&mut [Entry], &mut [CrossOut], Index<'_>, &[usize]) {
+    let NeighbourList {
+        entries,
+        out,
+        slot,
+        slot_cuts,
+        own,
+        rev_start,
+        rev,
+        ..
+    } = list;
+    let idx = Index {
+        own,
+        rev_start,
+        rev,
+        slot,
+    };
+    (entries, out, idx, slot_cuts)
+}
+
 /// Pair forces of all listed pairs added onto `f`, `t`, `imp`, which hold the wall terms
 /// already; returns the pair statistics.
 #[allow(clippy::too_many_arguments)]
@@ -131,103 +292,27 @@ pub(super) fn pairs_chunked(
     correct: bool,
     n_chunks: usize,
 ) -> StepStats {
-    let bounds = chunk_bounds(&list.own, n_chunks);
+    let lay = Layout::new(list, n_chunks);
+    let bounds = &lay.bounds;
     let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
-    let cuts_e: Vec<usize> = cuts_g.iter().map(|&g| list.own[g] as usize).collect();
-    let chunk_of_end: Vec<usize> = bounds[1..].to_vec();
-    if list.chunked_for != Some((list.builds, n_chunks)) {
-        assign_cross_slots(list, &bounds);
-        list.chunked_for = Some((list.builds, n_chunks));
-    }
-    // each chunk's cross pairs have consecutive output slots from its first one
-    let NeighbourList {
-        entries,
-        out,
-        slot,
-        slot_cuts: cuts_o,
-        own,
-        rev_start,
-        rev,
-        ..
-    } = list;
+    let (entries, out, idx, cuts_o) = parts(list);
     // 2. cross pairs into their outputs
-    let cross_stats = split_at(entries, &cuts_e)
+    let cross_stats = split_at(entries, &lay.cuts_e)
         .into_par_iter()
         .zip(split_at(out, cuts_o).into_par_iter())
-        .zip(chunk_of_end.par_iter())
-        .map(|((es, os), &g_hi)| {
-            let mut st = StepStats::default();
-            let mut m = 0;
-            for e in es.iter_mut() {
-                if e.j as usize >= g_hi {
-                    let o = &mut os[m];
-                    m += 1;
-                    match eval_entry(s, e, laws, dt, correct) {
-                        Some((p, ov)) => {
-                            *o = CrossOut {
-                                active: true,
-                                forces: p,
-                            };
-                            st.grain_contacts += 1;
-                            st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
-                        }
-                        None => o.active = false,
-                    }
-                }
-            }
-            st
-        })
+        .zip(bounds[1..].par_iter())
+        .map(|((es, os), &g_hi)| cross_chunk(es, os, g_hi, s, laws, dt, correct))
         .reduce(StepStats::default, StepStats::merge);
     // 3. each chunk: cross pairs where its grains are second, then its own entries
     let out: &[CrossOut] = out;
-    let (own, rev_start, rev, slot) = (&*own, &*rev_start, &*rev, &*slot);
-    let chunk_stats = split_at(entries, &cuts_e)
+    let chunk_stats = split_at(entries, &lay.cuts_e)
         .into_par_iter()
         .zip(split_at(f, &cuts_g).into_par_iter())
         .zip(split_at(t, &cuts_g).into_par_iter())
         .zip(split_at(imp, &cuts_g).into_par_iter())
         .zip(bounds.par_windows(2))
         .map(|((((es, fc), tc), ic), w)| {
-            let (g_lo, g_hi) = (w[0], w[1]);
-            let e_lo = own[g_lo] as usize;
-            let mut st = StepStats::default();
-            for g in g_lo..g_hi {
-                for &k in &rev[rev_start[g] as usize..rev_start[g + 1] as usize] {
-                    let k = k as usize;
-                    if k >= e_lo {
-                        break; // entries of this chunk come next, in the walk below
-                    }
-                    let o = &out[slot[k] as usize];
-                    if o.active {
-                        let (l, o) = (g - g_lo, &o.forces);
-                        fc[l] -= o.force_i;
-                        tc[l] += o.torque_j;
-                        ic[l] -= o.impulse_i;
-                    }
-                }
-            }
-            for (k, e) in es.iter_mut().enumerate() {
-                let (i, j) = (e.i as usize - g_lo, e.j as usize);
-                if j >= g_hi {
-                    if e.active {
-                        let o = &out[slot[e_lo + k] as usize].forces;
-                        fc[i] += o.force_i;
-                        tc[i] += o.torque_i;
-                        ic[i] += o.impulse_i;
-                    }
-                } else if let Some((p, ov)) = eval_entry(s, e, laws, dt, correct) {
-                    let j = j - g_lo;
-                    fc[i] += p.force_i;
-                    fc[j] -= p.force_i;
-                    tc[i] += p.torque_i;
-                    tc[j] += p.torque_j;
-                    ic[i] += p.impulse_i;
-                    ic[j] -= p.impulse_i;
-                    st.grain_contacts += 1;
-                    st.max_overlap_over_d = st.max_overlap_over_d.max(ov);
-                }
-            }
-            st
+            gather_chunk(es, fc, tc, ic, (w[0], w[1]), idx, out, s, laws, dt, correct)
         })
         .reduce(StepStats::default, StepStats::merge);
     cross_stats.merge(chunk_stats)

@@ -14,9 +14,12 @@
 
 mod chunked;
 mod neighbours;
+mod team;
+mod team_step;
 mod walls;
 
 pub use neighbours::NeighbourList;
+pub use team_step::StopTest;
 pub use walls::{EngineWall, NearWalls, engine_walls};
 
 use std::sync::Arc;
@@ -25,7 +28,7 @@ use rayon::prelude::*;
 
 use crate::backend::Backend;
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
-use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats};
+use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 use crate::model::Model;
 use walls::{Scratch, WallPass};
@@ -140,6 +143,20 @@ impl<S: Search> Backend for Engine<S> {
 
     fn wall_features(&self, i: usize) -> Vec<(u32, u32)> {
         self.near.features(i)
+    }
+
+    fn advance(
+        &mut self,
+        s: &mut GrainState,
+        ia: &mut Interactions,
+        integ: &VelocityVerlet,
+        n: u64,
+        stop: Option<StopTest<'_>>,
+    ) -> Option<u64> {
+        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
+            return None;
+        }
+        Some(self.advance_team(s, ia, integ, n, stop))
     }
 }
 

@@ -47,7 +47,7 @@ pub struct NeighbourList {
     /// Entry indices grouped by second grain.
     pub rev: Vec<u32>,
     /// Positions at the last build.
-    x_ref: Vec<Vec3>,
+    pub(super) x_ref: Vec<Vec3>,
     /// Skin distance (m).
     pub skin: f64,
     /// Number of builds so far.

@@ -74,6 +74,18 @@ pub struct NearWalls {
     slots: Vec<Vec<WallSlot>>,
 }
 
+/// [`NearWalls`] split into its index (read-only) and its histories.
+pub struct NearParts<'a> {
+    /// The near grains, increasing.
+    pub grains: &'a [u32],
+    /// `start[k]..start[k+1]` indexes `walls` for `grains[k]`.
+    pub start: &'a [u32],
+    /// Wall indices.
+    pub walls: &'a [u16],
+    /// Wall-contact histories, by position in `grains`.
+    pub slots: &'a mut [Vec<WallSlot>],
+}
+
 impl NearWalls {
     /// Rebuild for the current positions, carrying the histories of grains that stay near.
     pub fn rebuild<S: Search>(
@@ -155,6 +167,16 @@ impl NearWalls {
     pub fn parts(&mut self, k: usize) -> (&[u16], &mut Vec<WallSlot>) {
         let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
         (&self.walls[a..b], &mut self.slots[k])
+    }
+
+    /// Its parts, for a team evaluation.
+    pub fn split(&mut self) -> NearParts<'_> {
+        NearParts {
+            grains: &self.grains,
+            start: &self.start,
+            walls: &self.walls,
+            slots: &mut self.slots,
+        }
     }
 
     /// Wall contacts of every near grain into `out` (by position in `grains`), on the

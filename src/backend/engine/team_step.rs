@@ -1,0 +1,375 @@
+//! Runs of whole steps on a [`team`](super::team): the integrator's kicks and drift, the
+//! wall pass and the chunked pair evaluation as phases of one team, with one entry into
+//! the thread pool per run of steps instead of several per step.
+//!
+//! Each step, every member:
+//! 1. kicks and drifts its own grains (`VelocityVerlet::drift`, `drift_spin`) and notes
+//!    whether one has moved more than half the skin; if any has, the run of steps ends
+//!    there and the caller rebuilds the list (on the pool, as the per-step path does),
+//!    then starts a new run at the force evaluation;
+//! 2. zeroes its grains' forces and evaluates their wall contacts;
+//! 3. evaluates cross pairs of the chunks it claims (`chunked::cross_chunk`);
+//! 4. gathers the chunks it claims (`chunked::gather_chunk`);
+//! 5. gives its grains the final kick and checks them for non-finite values.
+//!
+//! A barrier separates the phases. Every grain and every pair receives exactly the
+//! arithmetic of the per-step path (the same functions, in the same order per grain), so
+//! the results are bit-identical to it and do not depend on the number of members; the
+//! chunks are claimed dynamically, which changes who computes a chunk, never what.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::chunked::{Index, Layout, cross_chunk, gather_chunk};
+use super::team::{self, Member, Parts, Pooled};
+use super::walls::{Scratch, WallPass};
+use super::{Engine, NeighbourList, Search};
+use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
+use crate::math::Vec3;
+
+/// A stop test on each step's statistics.
+pub type StopTest<'a> = &'a (dyn Fn(&StepStats) -> bool + Sync);
+
+/// How a run of steps ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum End {
+    /// All steps taken, or stopped by the test or by a non-finite grain.
+    Done,
+    /// A grain moved past half the skin after a drift: rebuild, then evaluate the forces.
+    Rebuild,
+}
+
+/// The grain state, shared by the members (see the safety notes where it is read).
+struct Shared(*mut GrainState);
+// SAFETY: members read it only in phases where no member writes the fields they read
+unsafe impl Sync for Shared {}
+
+impl Shared {
+    /// The state.
+    ///
+    /// # Safety
+    /// Nobody writes the fields the caller reads while the reference lives.
+    unsafe fn get(&self) -> &GrainState {
+        // SAFETY: the pointer is valid for the team's run (the caller keeps `s` alive)
+        unsafe { &*self.0 }
+    }
+}
+
+impl<S: Search> Engine<S> {
+    /// Up to `n` steps of `integ` on the team; stops after a step that `stop` flags or
+    /// that leaves a non-finite position or velocity (only when `stop` is given). Returns
+    /// the steps taken.
+    pub(super) fn advance_team(
+        &mut self,
+        s: &mut GrainState,
+        ia: &mut Interactions,
+        integ: &VelocityVerlet,
+        n: u64,
+        stop: Option<StopTest<'_>>,
+    ) -> u64 {
+        let mut taken = 0;
+        let mut drift = true;
+        while taken < n {
+            let (steps, end, stats) = self.segment(s, ia, integ, n - taken, drift, stop);
+            taken += steps;
+            s.step += steps;
+            s.time = s.step as f64 * integ.dt;
+            self.step += steps;
+            if steps > 0 {
+                ia.stats = stats;
+            }
+            if end == End::Done {
+                break;
+            }
+            let Engine {
+                search,
+                list,
+                walls,
+                near,
+                pool,
+                ..
+            } = self;
+            pool.install(|| {
+                list.rebuild(s, search);
+                near.rebuild(walls, search, s, list.skin);
+            });
+            drift = false;
+        }
+        taken
+    }
+
+    /// One run of steps without a rebuild.
+    fn segment(
+        &mut self,
+        s: &mut GrainState,
+        ia: &Interactions,
+        integ: &VelocityVerlet,
+        max_steps: u64,
+        drift_first: bool,
+        stop: Option<StopTest<'_>>,
+    ) -> (u64, End, StepStats) {
+        let n_chunks = 4 * self.threads();
+        let lay = Layout::new(&mut self.list, n_chunks);
+        let Engine {
+            search,
+            list,
+            walls,
+            near,
+            pool,
+            step: base_step,
+            ..
+        } = self;
+        let NeighbourList {
+            entries,
+            out,
+            slot,
+            slot_cuts,
+            own,
+            rev_start,
+            rev,
+            x_ref,
+            skin,
+            ..
+        } = list;
+        let idx = Index {
+            own,
+            rev_start,
+            rev,
+            slot,
+        };
+        let half_skin2 = 0.25 * *skin * *skin;
+        let x_ref: &[Vec3] = x_ref;
+        let n_entries = entries.len();
+        let n_out = out.len();
+        let out_range = |c: usize| {
+            let lo = if c == 0 { 0 } else { slot_cuts[c - 1] };
+            lo..slot_cuts.get(c).copied().unwrap_or(n_out)
+        };
+        let entries = Parts::new(entries);
+        let out = Parts::new(out);
+        let near = near.split();
+        let (near_grains, near_start, near_walls) = (near.grains, near.start, near.walls);
+        let near_slots = Parts::new(near.slots);
+        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        let base_step = *base_step;
+        let n = s.len();
+        let mut f = std::mem::take(&mut s.f);
+        let mut t = std::mem::take(&mut s.t);
+        let mut imp = std::mem::take(&mut s.impulse);
+        let (fp, tp, ip) = (Parts::new(&mut f), Parts::new(&mut t), Parts::new(&mut imp));
+        let sp: *mut GrainState = s;
+        // SAFETY: `s` outlives the team and none of its vectors is resized meanwhile; the
+        // members write x, v, v_pred, w, w_pred, q through these parts, each its own
+        // grains, only in the integrator phases
+        let (xp, vp, vpp, wp, wpp, qp) = unsafe {
+            (
+                Parts::new(&mut (*sp).x),
+                Parts::new(&mut (*sp).v),
+                Parts::new(&mut (*sp).v_pred),
+                Parts::new(&mut (*sp).w),
+                Parts::new(&mut (*sp).w_pred),
+                Parts::new(&mut (*sp).q),
+            )
+        };
+        let shared = Shared(sp);
+        let cross_next = AtomicUsize::new(0);
+        let gather_next = AtomicUsize::new(0);
+        let spins = integ.spins();
+
+        let body = |m: &Member<'_>| -> (u64, End, StepStats) {
+            let r = m.range(n);
+            // SAFETY (read-only fields): mass, inertia, rotation_locked, radius and
+            // material are never written during the run
+            let st0 = unsafe { shared.get() };
+            let (mass, inertia, locked) = (&st0.mass, &st0.inertia, &st0.rotation_locked);
+            let mut scratch = Scratch::default();
+            let (k_lo, k_hi) = (
+                near_grains.partition_point(|&g| (g as usize) < r.start),
+                near_grains.partition_point(|&g| (g as usize) < r.end),
+            );
+            let mut steps = 0u64;
+            let mut drift = drift_first;
+            let mut last = StepStats::default();
+            loop {
+                if drift {
+                    // SAFETY: each member its own grains; f, t read-only in this phase
+                    let (x, v, vpr, f) = unsafe {
+                        (
+                            xp.get(r.clone()),
+                            vp.get(r.clone()),
+                            vpp.get(r.clone()),
+                            fp.get(r.clone()),
+                        )
+                    };
+                    let mut moved = x_ref.len() != n;
+                    for k in 0..r.len() {
+                        let i = r.start + k;
+                        integ.drift(&mut x[k], &mut v[k], &mut vpr[k], f[k], mass[i]);
+                        moved |= x_ref
+                            .get(i)
+                            .is_none_or(|x0| (x[k] - *x0).length_squared() > half_skin2);
+                    }
+                    if spins {
+                        // SAFETY: as above
+                        let (w, wpr, q, t) = unsafe {
+                            (
+                                wp.get(r.clone()),
+                                wpp.get(r.clone()),
+                                qp.get(r.clone()),
+                                tp.get(r.clone()),
+                            )
+                        };
+                        for k in 0..r.len() {
+                            let i = r.start + k;
+                            integ.drift_spin(
+                                &mut w[k],
+                                &mut wpr[k],
+                                &mut q[k],
+                                t[k],
+                                inertia[i],
+                                locked[i],
+                            );
+                        }
+                    }
+                    let p = m.barrier.pool(Pooled {
+                        flag: moved,
+                        ..Default::default()
+                    });
+                    if p.flag {
+                        return (steps, End::Rebuild, last);
+                    }
+                }
+                drift = true;
+                let mut mine = StepStats::default();
+                {
+                    // SAFETY: until the final kick nobody writes the state's vectors
+                    // (f, t and impulse are taken out of it)
+                    let st = unsafe { shared.get() };
+                    let pass = WallPass {
+                        walls,
+                        search: &*search,
+                        wall_material: &ia.wall_material,
+                        laws,
+                        dt,
+                        correct,
+                        step: base_step + steps + 1,
+                    };
+                    // 2. own grains: zero, then wall contacts
+                    // SAFETY: own grains and own near grains only
+                    let (f, t, im, slots) = unsafe {
+                        (
+                            fp.get(r.clone()),
+                            tp.get(r.clone()),
+                            ip.get(r.clone()),
+                            near_slots.get(k_lo..k_hi),
+                        )
+                    };
+                    for ((a, b), c) in f.iter_mut().zip(t.iter_mut()).zip(im.iter_mut()) {
+                        *a = Vec3::ZERO;
+                        *b = Vec3::ZERO;
+                        *c = Vec3::ZERO;
+                    }
+                    for (k, sl) in (k_lo..k_hi).zip(slots.iter_mut()) {
+                        let i = near_grains[k] as usize;
+                        let ws = &near_walls[near_start[k] as usize..near_start[k + 1] as usize];
+                        let (g, gs) = pass.grain(st, i, ws, sl, &mut scratch);
+                        let l = i - r.start;
+                        f[l] = g.force;
+                        t[l] = g.torque;
+                        im[l] = g.impulse;
+                        mine = mine.merge(gs);
+                    }
+                    m.barrier.wait();
+                    // 3. cross pairs of the claimed chunks; each step moves the counters
+                    // by exactly the chunks plus one failed claim per member
+                    let base = steps as usize * (n_chunks + m.count);
+                    while let Some(c) = claim(&cross_next, base, lay.len()) {
+                        // SAFETY: a chunk's entries and cross outputs, claimed once
+                        let (es, os) = unsafe {
+                            (
+                                entries.get(lay.entries(c, n_entries)),
+                                out.get(out_range(c)),
+                            )
+                        };
+                        let g_hi = lay.bounds[c + 1];
+                        mine = mine.merge(cross_chunk(es, os, g_hi, st, laws, dt, correct));
+                    }
+                    m.barrier.wait();
+                    // 4. gather the claimed chunks
+                    // SAFETY: the cross outputs are only read in this phase
+                    let outs = unsafe { out.all() };
+                    while let Some(c) = claim(&gather_next, base, lay.len()) {
+                        let g = lay.bounds[c]..lay.bounds[c + 1];
+                        // SAFETY: a chunk's entries and grains, claimed once
+                        let (es, fc, tc, ic) = unsafe {
+                            (
+                                entries.get(lay.entries(c, n_entries)),
+                                fp.get(g.clone()),
+                                tp.get(g.clone()),
+                                ip.get(g.clone()),
+                            )
+                        };
+                        mine = mine.merge(gather_chunk(
+                            es,
+                            fc,
+                            tc,
+                            ic,
+                            (g.start, g.end),
+                            idx,
+                            outs,
+                            st,
+                            laws,
+                            dt,
+                            correct,
+                        ));
+                    }
+                    m.barrier.wait();
+                }
+                // 5. final kick of own grains
+                // SAFETY: own grains only
+                let (x, v, w, f, t, im) = unsafe {
+                    (
+                        xp.get(r.clone()),
+                        vp.get(r.clone()),
+                        wp.get(r.clone()),
+                        fp.get(r.clone()),
+                        tp.get(r.clone()),
+                        ip.get(r.clone()),
+                    )
+                };
+                for k in 0..r.len() {
+                    integ.kick_one(&mut v[k], f[k], im[k], mass[r.start + k]);
+                }
+                if spins {
+                    for k in 0..r.len() {
+                        let i = r.start + k;
+                        integ.kick_spin(&mut w[k], t[k], inertia[i], locked[i]);
+                    }
+                }
+                let bad = stop.is_some()
+                    && (0..r.len())
+                        .any(|k| !(x[k].is_finite() && v[k].is_finite() && w[k].is_finite()));
+                let p = m.barrier.pool(Pooled {
+                    flag: bad,
+                    stats: mine,
+                });
+                steps += 1;
+                last = p.stats;
+                if steps == max_steps || p.flag || stop.is_some_and(|test| test(&p.stats)) {
+                    return (steps, End::Done, last);
+                }
+            }
+        };
+        let result = team::run(pool, body);
+        s.f = f;
+        s.t = t;
+        s.impulse = imp;
+        result
+    }
+}
+
+/// The next unclaimed chunk of this step, if any.
+#[inline]
+fn claim(next: &AtomicUsize, base: usize, chunks: usize) -> Option<usize> {
+    let c = next.fetch_add(1, Ordering::Relaxed) - base;
+    (c < chunks).then_some(c)
+}

@@ -174,6 +174,11 @@ enum BenchCommand {
         /// Do not run LIGGGHTS.
         #[arg(long)]
         no_liggghts: bool,
+        /// Rounds of the whole plan, interleaved; each line is the median of its rounds
+        /// (this machine is shared and one run can be 30% off; 5 rounds take about 8
+        /// minutes with LIGGGHTS).
+        #[arg(long, default_value_t = 1)]
+        rounds: usize,
     },
     /// Sweep the accuracy knobs (dt, skin) over the reference cases on both backends and
     /// write accuracy.csv and accuracy.png.
@@ -309,6 +314,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     backend,
                     scene,
                     no_liggghts,
+                    rounds,
                 },
         } => {
             let plan = mixdem::bench::SpeedPlan {
@@ -324,6 +330,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 threads: threads.unwrap_or_else(|| vec![1, 2]),
                 settle_steps: settle,
                 timed_steps: timed,
+                rounds,
             };
             let rows = mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}"))
                 .map_err(anyhow::Error::msg)?;
@@ -331,14 +338,15 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 let bytes = |b: Option<f64>| b.map_or("n/a".to_string(), |b| format!("{b:.0}"));
                 println!(
                     "backend={} threads={} us_per_particle_step={:.4} ratio_vs_liggghts={} \
-                     peak_heap_bytes_per_grain={} peak_rss_bytes_per_grain={}",
+                     peak_heap_bytes_per_grain={} peak_rss_bytes_per_grain={} runs={}",
                     r.backend,
                     r.threads.map_or("all".to_string(), |t| t.to_string()),
                     r.us_per_particle_step,
                     r.ratio_vs_liggghts
                         .map_or("n/a".to_string(), |x| format!("{x:.3}")),
                     bytes(r.peak_heap_bytes_per_grain),
-                    bytes(r.peak_bytes_per_grain)
+                    bytes(r.peak_bytes_per_grain),
+                    r.runs
                 );
             }
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

@@ -305,6 +305,8 @@ pub struct SpeedRow {
     pub peak_bytes_per_grain: Option<f64>,
     /// Peak heap bytes per grain the run allocated, if known (mixdem rows only).
     pub peak_heap_bytes_per_grain: Option<f64>,
+    /// Runs the row is the median of.
+    pub runs: usize,
 }
 
 impl SpeedRow {
@@ -317,6 +319,7 @@ impl SpeedRow {
             ratio_vs_liggghts: liggghts_us.map(|l| r.us_per_particle_step / l),
             peak_bytes_per_grain: r.peak_rss_bytes_per_grain,
             peak_heap_bytes_per_grain: r.peak_heap_bytes_per_grain,
+            runs: 1,
         }
     }
 
@@ -331,6 +334,7 @@ impl SpeedRow {
                 .peak_rss_bytes
                 .map(|p| p as f64 / b.timed.atoms.max(1) as f64),
             peak_heap_bytes_per_grain: None,
+            runs: 1,
         }
     }
 }
@@ -347,7 +351,7 @@ pub struct SpeedCsvError {
 
 /// Write `rows` to `path` (its folder created), usually `bench/speed.csv`, with columns
 /// `backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,
-/// peak_heap_bytes_per_grain`; unknown values are empty.
+/// peak_heap_bytes_per_grain,runs`; unknown values are empty.
 pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvError> {
     let err = |p: &Path, source| SpeedCsvError {
         path: p.to_path_buf(),
@@ -358,17 +362,18 @@ pub fn write_speed_csv(rows: &[SpeedRow], path: &Path) -> Result<(), SpeedCsvErr
     }
     let opt = |v: Option<f64>, digits: usize| v.map_or(String::new(), |v| format!("{v:.digits$}"));
     let mut s = String::from(
-        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain\n",
+        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain,runs\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "{},{},{:.4},{},{},{}\n",
+            "{},{},{:.4},{},{},{},{}\n",
             r.backend,
             r.threads.map_or(String::new(), |t| t.to_string()),
             r.us_per_particle_step,
             opt(r.ratio_vs_liggghts, 3),
             opt(r.peak_bytes_per_grain, 0),
-            opt(r.peak_heap_bytes_per_grain, 0)
+            opt(r.peak_heap_bytes_per_grain, 0),
+            r.runs
         ));
     }
     std::fs::write(path, s).map_err(|e| err(path, e))
@@ -408,6 +413,11 @@ pub struct SpeedPlan {
     pub settle_steps: u64,
     /// Steps timed (in.bed: 4000).
     pub timed_steps: u64,
+    /// Rounds: every run of the plan this many times, interleaved (one round after the
+    /// other), each row the median of its rounds. This machine is shared: its neighbours'
+    /// load comes and goes over tens of seconds, so one run may be 30% off; medians of
+    /// interleaved rounds keep the ratios fair.
+    pub rounds: usize,
 }
 
 impl Default for SpeedPlan {
@@ -421,49 +431,116 @@ impl Default for SpeedPlan {
             threads: vec![1, 2],
             settle_steps: 4000,
             timed_steps: 4000,
+            rounds: 1,
         }
     }
 }
 
-/// Run `plan` back to back (LIGGGHTS first, then each backend at each thread count) and
-/// return the `speed.csv` rows, ratios against this run's LIGGGHTS figure. `log` gets one
-/// line per run and a note for each row left out. Errs only when LIGGGHTS ran and failed.
+/// Run `plan`: each round LIGGGHTS first, then each backend at each thread count, for
+/// `plan.rounds` rounds; return the `speed.csv` rows (each the median of its rounds, the
+/// ratio that of the medians against LIGGGHTS's). `log` gets one line per run and a note
+/// for each row left out. Errs only when LIGGGHTS ran and failed.
 pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<SpeedRow>, String> {
-    let lig = match &plan.in_bed {
-        None => None,
-        Some(_) if plan.scene != Scene::Bed => None,
-        Some(p) if !p.is_file() => {
-            log(&format!("note: {p:?} not found; no LIGGGHTS row"));
-            None
+    let mut lig_runs: Vec<LiggghtsBed> = Vec::new();
+    let mut runs: Vec<Vec<BenchRun>> = Vec::new();
+    let (settle, timed) = (plan.settle_steps, plan.timed_steps);
+    for round in 1..=plan.rounds.max(1) {
+        if let Some(b) = liggghts_round(plan, round == 1, &mut log)? {
+            log(&format!(
+                "round {round}: liggghts: {:?} -> {:.4} us/particle-step, peak {:?} B",
+                b.timed, b.us_per_particle_step, b.peak_rss_bytes
+            ));
+            lig_runs.push(b);
         }
-        Some(p) => match run_liggghts_bed_detailed(p) {
-            None => {
-                log("note: liggghts is not on PATH (apt-get install -y liggghts); no LIGGGHTS row");
-                None
+        let mut k = 0;
+        for &backend in &plan.backends {
+            for &threads in &plan.threads {
+                let r = run_scene(plan.scene, backend, Some(threads), settle, timed);
+                log(&format!(
+                    "round {round}: {} {threads} thread(s), {settle} + {timed} steps: {:.4} us/particle-step",
+                    backend.name(),
+                    r.us_per_particle_step
+                ));
+                if runs.len() <= k {
+                    runs.push(Vec::new());
+                }
+                runs[k].push(r);
+                k += 1;
             }
-            Some(r) => Some(r.map_err(|e| format!("LIGGGHTS bed failed: {e}"))?),
-        },
-    };
-    if let Some(b) = &lig {
-        log(&format!(
-            "liggghts: {:?} -> {:.4} us/particle-step, peak {:?} B",
-            b.timed, b.us_per_particle_step, b.peak_rss_bytes
-        ));
+        }
     }
+    let lig = median_liggghts(&lig_runs);
     let lig_us = lig.as_ref().map(|b| b.us_per_particle_step);
     let mut rows: Vec<SpeedRow> = lig.iter().map(SpeedRow::from_liggghts).collect();
-    let (settle, timed) = (plan.settle_steps, plan.timed_steps);
-    for &backend in &plan.backends {
-        for &threads in &plan.threads {
-            let r = run_scene(plan.scene, backend, Some(threads), settle, timed);
-            log(&format!(
-                "{} {threads} thread(s), {settle} + {timed} steps: {r:?}",
-                backend.name()
-            ));
-            rows.push(SpeedRow::from_run(&r, lig_us));
+    for rs in &runs {
+        let mut r = rs[0].clone();
+        r.us_per_particle_step = median(rs.iter().map(|r| r.us_per_particle_step));
+        r.wall_s = median(rs.iter().map(|r| r.wall_s));
+        let peak = |f: fn(&BenchRun) -> Option<f64>| rs.iter().filter_map(f).reduce(f64::max);
+        r.peak_rss_bytes_per_grain = peak(|r| r.peak_rss_bytes_per_grain);
+        r.peak_heap_bytes_per_grain = peak(|r| r.peak_heap_bytes_per_grain);
+        let mut row = SpeedRow::from_run(&r, lig_us);
+        row.runs = rs.len();
+        rows.push(row);
+    }
+    if let (Some(row), Some(n)) = (rows.first_mut(), Some(lig_runs.len())) {
+        if row.backend == "liggghts" {
+            row.runs = n;
         }
     }
     Ok(rows)
+}
+
+/// One LIGGGHTS run of the plan, if it has one (notes why not in the first round).
+fn liggghts_round(
+    plan: &SpeedPlan,
+    first: bool,
+    log: &mut impl FnMut(&str),
+) -> Result<Option<LiggghtsBed>, String> {
+    let mut note = |m: &str| {
+        if first {
+            log(m)
+        }
+    };
+    match &plan.in_bed {
+        None => Ok(None),
+        Some(_) if plan.scene != Scene::Bed => Ok(None),
+        Some(p) if !p.is_file() => {
+            note(&format!("note: {p:?} not found; no LIGGGHTS row"));
+            Ok(None)
+        }
+        Some(p) => match run_liggghts_bed_detailed(p) {
+            None => {
+                note(
+                    "note: liggghts is not on PATH (apt-get install -y liggghts); no LIGGGHTS row",
+                );
+                Ok(None)
+            }
+            Some(r) => r.map(Some).map_err(|e| format!("LIGGGHTS bed failed: {e}")),
+        },
+    }
+}
+
+/// The LIGGGHTS run with the median cost (the upper middle one of an even count), with
+/// the largest peak RSS of all.
+fn median_liggghts(runs: &[LiggghtsBed]) -> Option<LiggghtsBed> {
+    let mut sorted: Vec<&LiggghtsBed> = runs.iter().collect();
+    sorted.sort_by(|a, b| a.us_per_particle_step.total_cmp(&b.us_per_particle_step));
+    let mut b = (*sorted.get(sorted.len() / 2)?).clone();
+    b.us_per_particle_step = median(runs.iter().map(|r| r.us_per_particle_step));
+    b.peak_rss_bytes = runs.iter().filter_map(|r| r.peak_rss_bytes).max();
+    Some(b)
+}
+
+/// The median (the mean of the middle two for an even count); NaN for none.
+pub fn median(v: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = v.collect();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
 }
 
 #[cfg(test)]

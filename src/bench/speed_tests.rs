@@ -94,12 +94,39 @@ fn csv_columns() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(
         text,
-        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain\n\
-         kernel,2,0.2000,2.000,3000,700\nrapier,,0.2000,,,\n"
+        "backend,threads,us_per_particle_step,ratio_vs_liggghts,peak_bytes_per_grain,peak_heap_bytes_per_grain,runs\n\
+         kernel,2,0.2000,2.000,3000,700,1\nrapier,,0.2000,,,,1\n"
     );
     let _ = std::fs::remove_dir_all(path.parent().and_then(Path::parent).unwrap());
     let e = write_speed_csv(&rows, Path::new("/proc/no/such/speed.csv")).unwrap_err();
     assert!(e.to_string().contains("/proc/no/such"), "{e}");
+}
+
+#[test]
+fn medians_of_odd_and_even_counts() {
+    assert_eq!(median([3.0, 1.0, 2.0].into_iter()), 2.0);
+    assert_eq!(median([4.0, 1.0, 3.0, 2.0].into_iter()), 2.5);
+    assert!(median(std::iter::empty()).is_nan());
+}
+
+/// Two rounds of a short plan give one row per backend and thread count, each the median
+/// of two runs.
+#[test]
+fn rounds_give_one_median_row_per_configuration() {
+    let plan = SpeedPlan {
+        in_bed: None,
+        backends: vec![BackendKind::Kernel],
+        threads: vec![1],
+        settle_steps: 1,
+        timed_steps: 2,
+        rounds: 2,
+        ..SpeedPlan::default()
+    };
+    let mut lines = 0;
+    let rows = measure_speed(&plan, |_| lines += 1).unwrap();
+    assert_eq!(rows.len(), 1, "{rows:?}");
+    assert_eq!(rows[0].runs, 2);
+    assert_eq!(lines, 2, "one log line per run");
 }
 
 #[test]
@@ -147,6 +174,7 @@ fn measure_bed_speed() {
             .collect(),
         settle_steps: env_u64("MIXDEM_BENCH_SETTLE", 200),
         timed_steps: env_u64("MIXDEM_BENCH_TIMED", 400),
+        rounds: env_u64("MIXDEM_BENCH_ROUNDS", 1) as usize,
     };
     let csv = std::env::var_os("MIXDEM_BENCH_CSV")
         .map_or_else(|| root.join("target/bench/speed.csv"), PathBuf::from);

@@ -483,10 +483,8 @@ pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<
         row.runs = rs.len();
         rows.push(row);
     }
-    if let (Some(row), Some(n)) = (rows.first_mut(), Some(lig_runs.len())) {
-        if row.backend == "liggghts" {
-            row.runs = n;
-        }
+    if let Some(row) = rows.first_mut().filter(|r| r.backend == "liggghts") {
+        row.runs = lig_runs.len();
     }
     Ok(rows)
 }

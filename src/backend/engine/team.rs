@@ -106,20 +106,10 @@ fn lock(m: &Mutex<Pooled>) -> std::sync::MutexGuard<'_, Pooled> {
 
 /// One member of a team.
 pub struct Member<'t> {
-    /// This member's index, 0..count.
-    pub index: usize,
     /// Members in the team.
     pub count: usize,
     /// The team's barrier.
     pub barrier: &'t Barrier,
-}
-
-impl Member<'_> {
-    /// This member's share of `0..n`: contiguous, in member order.
-    pub fn range(&self, n: usize) -> Range<usize> {
-        let (k, m) = (self.index, self.count);
-        (n * k / m)..(n * (k + 1) / m)
-    }
 }
 
 /// Run `body` on every thread of `pool` at once, as a team. Returns member 0's result.
@@ -130,7 +120,6 @@ pub fn run<R: Send>(pool: &rayon::ThreadPool, body: impl Fn(&Member<'_>) -> R + 
     let barrier = Barrier::new(pool.current_num_threads());
     let mut results = pool.broadcast(|ctx| {
         let m = Member {
-            index: ctx.index(),
             count: ctx.num_threads(),
             barrier: &barrier,
         };
@@ -205,14 +194,16 @@ mod tests {
         let mut v = vec![0u64; 1000];
         let parts = Parts::new(&mut v);
         let sums = run(&pool, |m| {
+            let index = rayon::current_thread_index().unwrap();
+            let mine = (1000 * index / m.count)..(1000 * (index + 1) / m.count);
             let mut sums = Vec::new();
             for round in 1..=50u64 {
                 // SAFETY: each member writes its own range in this phase
-                for x in unsafe { parts.get(m.range(1000)) } {
+                for x in unsafe { parts.get(mine.clone()) } {
                     *x = round;
                 }
                 let p = m.barrier.pool(Pooled {
-                    flag: m.index == (round as usize % 3),
+                    flag: index == (round as usize % 3),
                     stats: StepStats {
                         grain_contacts: 1,
                         ..Default::default()
@@ -238,7 +229,7 @@ mod tests {
             .unwrap();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             run(&pool, |m| {
-                if m.index == 1 {
+                if rayon::current_thread_index() == Some(1) {
                     panic!("member 1 fails");
                 }
                 m.barrier.wait();

@@ -17,6 +17,7 @@
 //! the results are bit-identical to it and do not depend on the number of members; the
 //! chunks are claimed dynamically, which changes who computes a chunk, never what.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::chunked::{Index, Layout, cross_chunk, gather_chunk};
@@ -107,7 +108,7 @@ impl<S: Search> Engine<S> {
         drift_first: bool,
         stop: Option<StopTest<'_>>,
     ) -> (u64, End, StepStats) {
-        let n_chunks = 4 * self.threads();
+        let n_chunks = CHUNKS_PER_MEMBER * self.threads();
         let lay = Layout::new(&mut self.list, n_chunks);
         let Engine {
             search,
@@ -171,64 +172,131 @@ impl<S: Search> Engine<S> {
             )
         };
         let shared = Shared(sp);
-        let cross_next = AtomicUsize::new(0);
-        let gather_next = AtomicUsize::new(0);
         let spins = integ.spins();
+        let grain_blocks = n.div_ceil(GRAIN_BLOCK);
+        let block = |b: usize| (b * GRAIN_BLOCK)..((b + 1) * GRAIN_BLOCK).min(n);
+        let [drift_claims, wall_claims, kick_claims] = [(); 3].map(|_| Claims::new(grain_blocks));
+        let [cross_claims, gather_claims] = [(); 2].map(|_| Claims::new(lay.len()));
+        // SAFETY (read-only fields): mass, inertia, rotation_locked, radius and material
+        // are never written during the run
+        let st0 = unsafe { shared.get() };
+        let (mass, inertia, locked) = (&st0.mass, &st0.inertia, &st0.rotation_locked);
+
+        // 1. kick and drift grains `r`; whether one moved past half the skin
+        let drift_block = |r: Range<usize>| -> bool {
+            // SAFETY: a claimed block; f and t are only read in this phase
+            let (x, v, vpr, f) = unsafe {
+                (
+                    xp.get(r.clone()),
+                    vp.get(r.clone()),
+                    vpp.get(r.clone()),
+                    fp.get(r.clone()),
+                )
+            };
+            let mut moved = false;
+            for k in 0..r.len() {
+                let i = r.start + k;
+                integ.drift(&mut x[k], &mut v[k], &mut vpr[k], f[k], mass[i]);
+                moved |= x_ref
+                    .get(i)
+                    .is_none_or(|x0| (x[k] - *x0).length_squared() > half_skin2);
+            }
+            if spins {
+                // SAFETY: as above
+                let (w, wpr, q, t) = unsafe {
+                    (
+                        wp.get(r.clone()),
+                        wpp.get(r.clone()),
+                        qp.get(r.clone()),
+                        tp.get(r.clone()),
+                    )
+                };
+                for k in 0..r.len() {
+                    let i = r.start + k;
+                    integ.drift_spin(
+                        &mut w[k],
+                        &mut wpr[k],
+                        &mut q[k],
+                        t[k],
+                        inertia[i],
+                        locked[i],
+                    );
+                }
+            }
+            moved
+        };
+        // 2. zero grains `r` and add their wall contacts
+        let wall_block =
+            |r: Range<usize>, st: &GrainState, pass: &WallPass<'_, S>, scr: &mut Scratch| {
+                let k_lo = near_grains.partition_point(|&g| (g as usize) < r.start);
+                let k_hi = near_grains.partition_point(|&g| (g as usize) < r.end);
+                // SAFETY: a claimed block of grains and its near grains
+                let (f, t, im, slots) = unsafe {
+                    (
+                        fp.get(r.clone()),
+                        tp.get(r.clone()),
+                        ip.get(r.clone()),
+                        near_slots.get(k_lo..k_hi),
+                    )
+                };
+                for ((a, b), c) in f.iter_mut().zip(t.iter_mut()).zip(im.iter_mut()) {
+                    *a = Vec3::ZERO;
+                    *b = Vec3::ZERO;
+                    *c = Vec3::ZERO;
+                }
+                let mut mine = StepStats::default();
+                for (k, sl) in (k_lo..k_hi).zip(slots.iter_mut()) {
+                    let i = near_grains[k] as usize;
+                    let ws = &near_walls[near_start[k] as usize..near_start[k + 1] as usize];
+                    let (g, gs) = pass.grain(st, i, ws, sl, scr);
+                    let l = i - r.start;
+                    f[l] = g.force;
+                    t[l] = g.torque;
+                    im[l] = g.impulse;
+                    mine = mine.merge(gs);
+                }
+                mine
+            };
+        // 5. final kick of grains `r`; whether one is not finite
+        let kick_block = |r: Range<usize>| -> bool {
+            // SAFETY: a claimed block
+            let (x, v, w, f, t, im) = unsafe {
+                (
+                    xp.get(r.clone()),
+                    vp.get(r.clone()),
+                    wp.get(r.clone()),
+                    fp.get(r.clone()),
+                    tp.get(r.clone()),
+                    ip.get(r.clone()),
+                )
+            };
+            for k in 0..r.len() {
+                integ.kick_one(&mut v[k], f[k], im[k], mass[r.start + k]);
+            }
+            if spins {
+                for k in 0..r.len() {
+                    let i = r.start + k;
+                    integ.kick_spin(&mut w[k], t[k], inertia[i], locked[i]);
+                }
+            }
+            stop.is_some()
+                && (0..r.len()).any(|k| !(x[k].is_finite() && v[k].is_finite() && w[k].is_finite()))
+        };
 
         let body = |m: &Member<'_>| -> (u64, End, StepStats) {
-            let r = m.range(n);
-            // SAFETY (read-only fields): mass, inertia, rotation_locked, radius and
-            // material are never written during the run
-            let st0 = unsafe { shared.get() };
-            let (mass, inertia, locked) = (&st0.mass, &st0.inertia, &st0.rotation_locked);
             let mut scratch = Scratch::default();
-            let (k_lo, k_hi) = (
-                near_grains.partition_point(|&g| (g as usize) < r.start),
-                near_grains.partition_point(|&g| (g as usize) < r.end),
-            );
+            let [mut drifts, mut wall_turns, mut kicks] =
+                [&drift_claims, &wall_claims, &kick_claims].map(|c| c.turn(m.count));
+            let [mut crosses, mut gathers] =
+                [&cross_claims, &gather_claims].map(|c| c.turn(m.count));
             let mut steps = 0u64;
             let mut drift = drift_first;
             let mut last = StepStats::default();
             loop {
                 if drift {
-                    // SAFETY: each member its own grains; f, t read-only in this phase
-                    let (x, v, vpr, f) = unsafe {
-                        (
-                            xp.get(r.clone()),
-                            vp.get(r.clone()),
-                            vpp.get(r.clone()),
-                            fp.get(r.clone()),
-                        )
-                    };
-                    let mut moved = x_ref.len() != n;
-                    for k in 0..r.len() {
-                        let i = r.start + k;
-                        integ.drift(&mut x[k], &mut v[k], &mut vpr[k], f[k], mass[i]);
-                        moved |= x_ref
-                            .get(i)
-                            .is_none_or(|x0| (x[k] - *x0).length_squared() > half_skin2);
-                    }
-                    if spins {
-                        // SAFETY: as above
-                        let (w, wpr, q, t) = unsafe {
-                            (
-                                wp.get(r.clone()),
-                                wpp.get(r.clone()),
-                                qp.get(r.clone()),
-                                tp.get(r.clone()),
-                            )
-                        };
-                        for k in 0..r.len() {
-                            let i = r.start + k;
-                            integ.drift_spin(
-                                &mut w[k],
-                                &mut wpr[k],
-                                &mut q[k],
-                                t[k],
-                                inertia[i],
-                                locked[i],
-                            );
-                        }
+                    let mut moved = false;
+                    while let Some(b) = drifts.take() {
+                        moved |= drift_block(block(b));
                     }
                     let p = m.barrier.pool(Pooled {
                         flag: moved,
@@ -253,36 +321,12 @@ impl<S: Search> Engine<S> {
                         correct,
                         step: base_step + steps + 1,
                     };
-                    // 2. own grains: zero, then wall contacts
-                    // SAFETY: own grains and own near grains only
-                    let (f, t, im, slots) = unsafe {
-                        (
-                            fp.get(r.clone()),
-                            tp.get(r.clone()),
-                            ip.get(r.clone()),
-                            near_slots.get(k_lo..k_hi),
-                        )
-                    };
-                    for ((a, b), c) in f.iter_mut().zip(t.iter_mut()).zip(im.iter_mut()) {
-                        *a = Vec3::ZERO;
-                        *b = Vec3::ZERO;
-                        *c = Vec3::ZERO;
-                    }
-                    for (k, sl) in (k_lo..k_hi).zip(slots.iter_mut()) {
-                        let i = near_grains[k] as usize;
-                        let ws = &near_walls[near_start[k] as usize..near_start[k + 1] as usize];
-                        let (g, gs) = pass.grain(st, i, ws, sl, &mut scratch);
-                        let l = i - r.start;
-                        f[l] = g.force;
-                        t[l] = g.torque;
-                        im[l] = g.impulse;
-                        mine = mine.merge(gs);
+                    while let Some(b) = wall_turns.take() {
+                        mine = mine.merge(wall_block(block(b), st, &pass, &mut scratch));
                     }
                     m.barrier.wait();
-                    // 3. cross pairs of the claimed chunks; each step moves the counters
-                    // by exactly the chunks plus one failed claim per member
-                    let base = steps as usize * (n_chunks + m.count);
-                    while let Some(c) = claim(&cross_next, base, lay.len()) {
+                    // 3. cross pairs of the claimed chunks
+                    while let Some(c) = crosses.take() {
                         // SAFETY: a chunk's entries and cross outputs, claimed once
                         let (es, os) = unsafe {
                             (
@@ -297,7 +341,7 @@ impl<S: Search> Engine<S> {
                     // 4. gather the claimed chunks
                     // SAFETY: the cross outputs are only read in this phase
                     let outs = unsafe { out.all() };
-                    while let Some(c) = claim(&gather_next, base, lay.len()) {
+                    while let Some(c) = gathers.take() {
                         let g = lay.bounds[c]..lay.bounds[c + 1];
                         // SAFETY: a chunk's entries and grains, claimed once
                         let (es, fc, tc, ic) = unsafe {
@@ -308,46 +352,17 @@ impl<S: Search> Engine<S> {
                                 ip.get(g.clone()),
                             )
                         };
+                        let g = (g.start, g.end);
                         mine = mine.merge(gather_chunk(
-                            es,
-                            fc,
-                            tc,
-                            ic,
-                            (g.start, g.end),
-                            idx,
-                            outs,
-                            st,
-                            laws,
-                            dt,
-                            correct,
+                            es, fc, tc, ic, g, idx, outs, st, laws, dt, correct,
                         ));
                     }
                     m.barrier.wait();
                 }
-                // 5. final kick of own grains
-                // SAFETY: own grains only
-                let (x, v, w, f, t, im) = unsafe {
-                    (
-                        xp.get(r.clone()),
-                        vp.get(r.clone()),
-                        wp.get(r.clone()),
-                        fp.get(r.clone()),
-                        tp.get(r.clone()),
-                        ip.get(r.clone()),
-                    )
-                };
-                for k in 0..r.len() {
-                    integ.kick_one(&mut v[k], f[k], im[k], mass[r.start + k]);
+                let mut bad = false;
+                while let Some(b) = kicks.take() {
+                    bad |= kick_block(block(b));
                 }
-                if spins {
-                    for k in 0..r.len() {
-                        let i = r.start + k;
-                        integ.kick_spin(&mut w[k], t[k], inertia[i], locked[i]);
-                    }
-                }
-                let bad = stop.is_some()
-                    && (0..r.len())
-                        .any(|k| !(x[k].is_finite() && v[k].is_finite() && w[k].is_finite()));
                 let p = m.barrier.pool(Pooled {
                     flag: bad,
                     stats: mine,
@@ -367,9 +382,58 @@ impl<S: Search> Engine<S> {
     }
 }
 
-/// The next unclaimed chunk of this step, if any.
-#[inline]
-fn claim(next: &AtomicUsize, base: usize, chunks: usize) -> Option<usize> {
-    let c = next.fetch_add(1, Ordering::Relaxed) - base;
-    (c < chunks).then_some(c)
+/// Pair chunks per member: enough that a member slowed down by the machine leaves
+/// chunks to the others; each chunk boundary makes a few more cross pairs (more outputs).
+const CHUNKS_PER_MEMBER: usize = 16;
+
+/// Grains per block of the per-grain phases: small enough that a member slowed down by
+/// the machine (a shared host takes cores away for milliseconds) leaves its share to the
+/// others, large enough that a claim (one atomic add) costs nothing beside it.
+const GRAIN_BLOCK: usize = 256;
+
+/// Work items of a phase handed out one at a time: every member takes items until none
+/// is left. Every member passes the phase the same number of times, each pass moving the
+/// counter by the items plus one failed take per member, so it needs no reset.
+struct Claims {
+    next: AtomicUsize,
+    items: usize,
+}
+
+impl Claims {
+    fn new(items: usize) -> Self {
+        Claims {
+            next: AtomicUsize::new(0),
+            items,
+        }
+    }
+
+    /// A member's view, `members` in the team.
+    fn turn(&self, members: usize) -> Turn<'_> {
+        Turn {
+            claims: self,
+            pass: 0,
+            members,
+        }
+    }
+}
+
+/// One member's passes through a phase's [`Claims`].
+struct Turn<'c> {
+    claims: &'c Claims,
+    pass: usize,
+    members: usize,
+}
+
+impl Turn<'_> {
+    /// The next unclaimed item of this pass; `None` ends the pass.
+    fn take(&mut self) -> Option<usize> {
+        let c = &self.claims;
+        let k = c.next.fetch_add(1, Ordering::Relaxed) - self.pass * (c.items + self.members);
+        if k < c.items {
+            Some(k)
+        } else {
+            self.pass += 1;
+            None
+        }
+    }
 }

@@ -15,7 +15,7 @@
 
 use rayon::prelude::*;
 
-use super::neighbours::{Entry, NeighbourList};
+use super::neighbours::{Entry, Hist, NeighbourList};
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_for};
 use crate::math::Vec3;
@@ -29,12 +29,14 @@ pub struct CrossOut {
     pub forces: PairForces,
 }
 
-/// Evaluate one listed pair; updates its entry and returns its forces and overlap over d
-/// if touching.
+/// Evaluate one listed pair with its history (`active`, `state`, updated); returns its
+/// forces and overlap over d if touching.
 #[inline]
 pub(super) fn eval_entry(
     s: &GrainState,
-    e: &mut Entry,
+    e: Entry,
+    active: &mut bool,
+    state: &mut ContactState,
     laws: &PairTable,
     dt: f64,
     correct: bool,
@@ -43,14 +45,14 @@ pub(super) fn eval_entry(
     match grain_pair_for(s, i, j, dt, laws.uses_roll_inertia()) {
         Some(c) => {
             let law = laws.get(s.material[i], s.material[j]);
-            let p = evaluate_pair(&c, law, &mut e.state, !e.active, dt, correct);
-            e.active = true;
+            let p = evaluate_pair(&c, law, state, !*active, dt, correct);
+            *active = true;
             Some((p, c.overlap_over_d))
         }
         None => {
-            if e.active {
-                e.active = false;
-                e.state = ContactState::default();
+            if *active {
+                *active = false;
+                *state = ContactState::default();
             }
             None
         }
@@ -166,7 +168,8 @@ pub(super) struct Index<'a> {
 /// their outputs `os`, in order.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn cross_chunk(
-    es: &mut [Entry],
+    es: &[Entry],
+    h: Hist<'_>,
     os: &mut [CrossOut],
     g_hi: usize,
     s: &GrainState,
@@ -176,11 +179,11 @@ pub(super) fn cross_chunk(
 ) -> StepStats {
     let mut st = StepStats::default();
     let mut m = 0;
-    for e in es.iter_mut() {
+    for (k, e) in es.iter().enumerate() {
         if e.j as usize >= g_hi {
             let o = &mut os[m];
             m += 1;
-            match eval_entry(s, e, laws, dt, correct) {
+            match eval_entry(s, *e, &mut h.active[k], &mut h.state[k], laws, dt, correct) {
                 Some((p, ov)) => {
                     *o = CrossOut {
                         active: true,
@@ -201,7 +204,8 @@ pub(super) fn cross_chunk(
 /// its own entries in order.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn gather_chunk(
-    es: &mut [Entry],
+    es: &[Entry],
+    h: Hist<'_>,
     fc: &mut [Vec3],
     tc: &mut [Vec3],
     ic: &mut [Vec3],
@@ -230,16 +234,18 @@ pub(super) fn gather_chunk(
             }
         }
     }
-    for (k, e) in es.iter_mut().enumerate() {
+    for (k, e) in es.iter().enumerate() {
         let (i, j) = (e.i as usize - g_lo, e.j as usize);
         if j >= g_hi {
-            if e.active {
+            if h.active[k] {
                 let o = &out[idx.slot[e_lo + k] as usize].forces;
                 fc[i] += o.force_i;
                 tc[i] += o.torque_i;
                 ic[i] += o.impulse_i;
             }
-        } else if let Some((p, ov)) = eval_entry(s, e, laws, dt, correct) {
+        } else if let Some((p, ov)) =
+            eval_entry(s, *e, &mut h.active[k], &mut h.state[k], laws, dt, correct)
+        {
             let j = j - g_lo;
             fc[i] += p.force_i;
             fc[j] -= p.force_i;
@@ -254,13 +260,16 @@ pub(super) fn gather_chunk(
     st
 }
 
-/// The list split for a chunked evaluation: entries and cross outputs (mutable), the
-/// read-only index and the cross-slot cuts.
+/// The list split for a chunked evaluation: entries, histories and cross outputs (the
+/// last two mutable), the read-only index and the cross-slot cuts.
+#[allow(clippy::type_complexity)]
 pub(super) fn parts(
     list: &mut NeighbourList,
-) -> (&mut [Entry], &mut [CrossOut], Index<'_>, &[usize]) {
+) -> (&[Entry], Hist<'_>, &mut [CrossOut], Index<'_>, &[usize]) {
     let NeighbourList {
         entries,
+        active,
+        states,
         out,
         slot,
         slot_cuts,
@@ -275,7 +284,20 @@ pub(super) fn parts(
         rev,
         slot,
     };
-    (entries, out, idx, slot_cuts)
+    let h = Hist {
+        active,
+        state: states,
+    };
+    (entries, h, out, idx, slot_cuts)
+}
+
+/// [`Hist`] cut at the entry cut points.
+fn split_hist<'a>(h: Hist<'a>, cuts: &[usize]) -> Vec<Hist<'a>> {
+    split_at(h.active, cuts)
+        .into_iter()
+        .zip(split_at(h.state, cuts))
+        .map(|(active, state)| Hist { active, state })
+        .collect()
 }
 
 /// Pair forces of all listed pairs added onto `f`, `t`, `imp`, which hold the wall terms
@@ -295,24 +317,26 @@ pub(super) fn pairs_chunked(
     let lay = Layout::new(list, n_chunks);
     let bounds = &lay.bounds;
     let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
-    let (entries, out, idx, cuts_o) = parts(list);
+    let (entries, mut h, out, idx, cuts_o) = parts(list);
+    let es_of = |c: usize| &entries[lay.entries(c, entries.len())];
     // 2. cross pairs into their outputs
-    let cross_stats = split_at(entries, &lay.cuts_e)
+    let cross_stats = split_hist(h.reborrow(), &lay.cuts_e)
         .into_par_iter()
         .zip(split_at(out, cuts_o).into_par_iter())
-        .zip(bounds[1..].par_iter())
-        .map(|((es, os), &g_hi)| cross_chunk(es, os, g_hi, s, laws, dt, correct))
+        .enumerate()
+        .map(|(c, (hc, os))| cross_chunk(es_of(c), hc, os, bounds[c + 1], s, laws, dt, correct))
         .reduce(StepStats::default, StepStats::merge);
     // 3. each chunk: cross pairs where its grains are second, then its own entries
     let out: &[CrossOut] = out;
-    let chunk_stats = split_at(entries, &lay.cuts_e)
+    let chunk_stats = split_hist(h, &lay.cuts_e)
         .into_par_iter()
         .zip(split_at(f, &cuts_g).into_par_iter())
         .zip(split_at(t, &cuts_g).into_par_iter())
         .zip(split_at(imp, &cuts_g).into_par_iter())
-        .zip(bounds.par_windows(2))
-        .map(|((((es, fc), tc), ic), w)| {
-            gather_chunk(es, fc, tc, ic, (w[0], w[1]), idx, out, s, laws, dt, correct)
+        .enumerate()
+        .map(|(c, (((hc, fc), tc), ic))| {
+            let g = (bounds[c], bounds[c + 1]);
+            gather_chunk(es_of(c), hc, fc, tc, ic, g, idx, out, s, laws, dt, correct)
         })
         .reduce(StepStats::default, StepStats::merge);
     cross_stats.merge(chunk_stats)

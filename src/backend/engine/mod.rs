@@ -207,8 +207,10 @@ impl<S: Search> Engine<S> {
         }
         self.near = near;
         self.scratch = scratch;
-        for e in self.list.entries.iter_mut() {
-            if let Some((p, o)) = chunked::eval_entry(s, e, laws, dt, correct) {
+        let list = &mut self.list;
+        let hist = list.active.iter_mut().zip(list.states.iter_mut());
+        for (e, (active, state)) in list.entries.iter().zip(hist) {
+            if let Some((p, o)) = chunked::eval_entry(s, *e, active, state, laws, dt, correct) {
                 let (i, j) = (e.i as usize, e.j as usize);
                 s.f[i] += p.force_i;
                 s.f[j] -= p.force_i;

@@ -13,17 +13,33 @@ use crate::contact::ContactState;
 use crate::dynamics::GrainState;
 use crate::math::Vec3;
 
-/// One listed pair.
-#[derive(Clone, Copy, Debug, Default)]
+/// One listed pair. Its history lives apart ([`NeighbourList::active`],
+/// [`NeighbourList::states`]): most listed pairs do not touch, and the force loop then
+/// reads only these 8 bytes and a flag.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Entry {
     /// First grain (smaller index).
     pub i: u32,
     /// Second grain.
     pub j: u32,
+}
+
+/// The histories of a run of entries, by position.
+pub struct Hist<'a> {
     /// In contact at the last evaluation.
-    pub active: bool,
-    /// Contact history.
-    pub state: ContactState,
+    pub active: &'a mut [bool],
+    /// Contact histories (default where not active).
+    pub state: &'a mut [ContactState],
+}
+
+impl Hist<'_> {
+    /// A shorter-lived copy of the view.
+    pub fn reborrow(&mut self) -> Hist<'_> {
+        Hist {
+            active: self.active,
+            state: self.state,
+        }
+    }
 }
 
 /// The neighbour list.
@@ -31,6 +47,10 @@ pub struct Entry {
 pub struct NeighbourList {
     /// Entries sorted by (i, j).
     pub entries: Vec<Entry>,
+    /// Whether each entry touched at its last evaluation.
+    pub active: Vec<bool>,
+    /// Each entry's contact history.
+    pub states: Vec<ContactState>,
     /// Outputs of the cross pairs of a chunked evaluation (`chunked.rs`), by cross slot.
     pub out: Vec<CrossOut>,
     /// Cross slot of each entry for the current chunking (`chunked::NOT_CROSS` if none).
@@ -116,9 +136,20 @@ impl NeighbourList {
         drop(fill);
         // the histories to carry: only the touching pairs have one (the others are
         // default), so the old list is freed before the new one is built
-        let carried: Vec<Entry> = self.entries.iter().filter(|e| e.active).copied().collect();
+        let carried: Vec<(Entry, ContactState)> = self
+            .entries
+            .iter()
+            .zip(&self.active)
+            .zip(&self.states)
+            .filter(|((_, a), _)| **a)
+            .map(|((e, _), st)| (*e, *st))
+            .collect();
         self.entries = Vec::new();
+        self.active = Vec::new();
+        self.states = Vec::new();
         let mut entries = Vec::with_capacity(partners.len());
+        let mut active = Vec::with_capacity(partners.len());
+        let mut states = Vec::with_capacity(partners.len());
         let mut k = 0;
         for i in 0..n {
             let near = &mut partners[own[i] as usize..own[i + 1] as usize];
@@ -128,20 +159,15 @@ impl NeighbourList {
                 if m > 0 && near[m - 1] == j {
                     continue;
                 }
+                let e = Entry { i: i as u32, j };
                 // both sorted by (i, j): merge
-                while k < carried.len() && (carried[k].i, carried[k].j) < (i as u32, j) {
+                while k < carried.len() && carried[k].0 < e {
                     k += 1;
                 }
-                let mut e = Entry {
-                    i: i as u32,
-                    j,
-                    ..Default::default()
-                };
-                if k < carried.len() && (carried[k].i, carried[k].j) == (i as u32, j) {
-                    e.active = true;
-                    e.state = carried[k].state;
-                }
+                let carry = carried.get(k).filter(|c| c.0 == e);
                 entries.push(e);
+                active.push(carry.is_some());
+                states.push(carry.map(|c| c.1).unwrap_or_default());
             }
         }
         drop(carried);
@@ -173,6 +199,8 @@ impl NeighbourList {
         self.slot = Vec::new();
         self.chunked_for = None;
         self.entries = entries;
+        self.active = active;
+        self.states = states;
         self.own = own;
         self.rev_start = rev_start;
         self.rev = rev;

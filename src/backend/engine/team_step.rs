@@ -21,6 +21,7 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::chunked::{Index, Layout, cross_chunk, gather_chunk};
+use super::neighbours::Hist;
 use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass};
 use super::{Engine, NeighbourList, Search};
@@ -121,6 +122,8 @@ impl<S: Search> Engine<S> {
         } = self;
         let NeighbourList {
             entries,
+            active,
+            states,
             out,
             slot,
             slot_cuts,
@@ -145,7 +148,15 @@ impl<S: Search> Engine<S> {
             let lo = if c == 0 { 0 } else { slot_cuts[c - 1] };
             lo..slot_cuts.get(c).copied().unwrap_or(n_out)
         };
-        let entries = Parts::new(entries);
+        let entries: &[super::neighbours::Entry] = entries;
+        let (active, states) = (Parts::new(active), Parts::new(states));
+        // SAFETY: the histories of the entries `r`, claimed once in the phase
+        let hist = |r: Range<usize>| unsafe {
+            Hist {
+                active: active.get(r.clone()),
+                state: states.get(r),
+            }
+        };
         let out = Parts::new(out);
         let near = near.split();
         let (near_grains, near_start, near_walls) = (near.grains, near.start, near.walls);
@@ -327,15 +338,11 @@ impl<S: Search> Engine<S> {
                     m.barrier.wait();
                     // 3. cross pairs of the claimed chunks
                     while let Some(c) = crosses.take() {
-                        // SAFETY: a chunk's entries and cross outputs, claimed once
-                        let (es, os) = unsafe {
-                            (
-                                entries.get(lay.entries(c, n_entries)),
-                                out.get(out_range(c)),
-                            )
-                        };
-                        let g_hi = lay.bounds[c + 1];
-                        mine = mine.merge(cross_chunk(es, os, g_hi, st, laws, dt, correct));
+                        let r = lay.entries(c, n_entries);
+                        // SAFETY: a chunk's cross outputs, claimed once
+                        let os = unsafe { out.get(out_range(c)) };
+                        let (es, h, g_hi) = (&entries[r.clone()], hist(r), lay.bounds[c + 1]);
+                        mine = mine.merge(cross_chunk(es, h, os, g_hi, st, laws, dt, correct));
                     }
                     m.barrier.wait();
                     // 4. gather the claimed chunks
@@ -343,18 +350,13 @@ impl<S: Search> Engine<S> {
                     let outs = unsafe { out.all() };
                     while let Some(c) = gathers.take() {
                         let g = lay.bounds[c]..lay.bounds[c + 1];
-                        // SAFETY: a chunk's entries and grains, claimed once
-                        let (es, fc, tc, ic) = unsafe {
-                            (
-                                entries.get(lay.entries(c, n_entries)),
-                                fp.get(g.clone()),
-                                tp.get(g.clone()),
-                                ip.get(g.clone()),
-                            )
-                        };
-                        let g = (g.start, g.end);
+                        // SAFETY: a chunk's grains, claimed once
+                        let (fc, tc, ic) =
+                            unsafe { (fp.get(g.clone()), tp.get(g.clone()), ip.get(g.clone())) };
+                        let r = lay.entries(c, n_entries);
+                        let (es, h, g) = (&entries[r.clone()], hist(r), (g.start, g.end));
                         mine = mine.merge(gather_chunk(
-                            es, fc, tc, ic, g, idx, outs, st, laws, dt, correct,
+                            es, h, fc, tc, ic, g, idx, outs, st, laws, dt, correct,
                         ));
                     }
                     m.barrier.wait();

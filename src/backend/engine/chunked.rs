@@ -31,7 +31,10 @@ pub struct CrossOut {
 
 /// Evaluate one listed pair with its history (`active`, `state`, updated); returns its
 /// forces and overlap over d if touching.
-#[inline]
+///
+/// Most listed pairs do not touch: their distance test is inlined into the loop, and only
+/// a touching pair pays for the call into the contact law.
+#[inline(always)]
 pub(super) fn eval_entry(
     s: &GrainState,
     e: Entry,
@@ -42,6 +45,30 @@ pub(super) fn eval_entry(
     correct: bool,
 ) -> Option<(PairForces, f64)> {
     let (i, j) = (e.i as usize, e.j as usize);
+    let rsum = s.radius[i] + s.radius[j];
+    if (s.x[j] - s.x[i]).length_squared() >= rsum * rsum {
+        if *active {
+            *active = false;
+            *state = ContactState::default();
+        }
+        return None;
+    }
+    eval_close(s, i, j, active, state, laws, dt, correct)
+}
+
+/// [`eval_entry`] for a pair whose centres are closer than the sum of the radii.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn eval_close(
+    s: &GrainState,
+    i: usize,
+    j: usize,
+    active: &mut bool,
+    state: &mut ContactState,
+    laws: &PairTable,
+    dt: f64,
+    correct: bool,
+) -> Option<(PairForces, f64)> {
     match grain_pair_for(s, i, j, dt, laws.uses_roll_inertia()) {
         Some(c) => {
             let law = laws.get(s.material[i], s.material[j]);
@@ -49,6 +76,7 @@ pub(super) fn eval_entry(
             *active = true;
             Some((p, c.overlap_over_d))
         }
+        // coincident centres: no normal, no contact
         None => {
             if *active {
                 *active = false;

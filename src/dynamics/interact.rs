@@ -103,10 +103,30 @@ pub fn grain_pair_for(
     roll: bool,
 ) -> Option<GrainPair> {
     let d = s.x[j] - s.x[i];
+    let rsum = s.radius[i] + s.radius[j];
+    let dist2 = d.length_squared();
+    if dist2 >= rsum * rsum {
+        return None;
+    }
+    grain_pair_close(s, i, j, d, dt, roll)
+}
+
+/// [`grain_pair_for`] for grains whose centres are closer than the sum of their radii,
+/// `d` = x_j − x_i (a caller that has tested the distance already passes it on). None
+/// only for coincident centres (no normal).
+#[inline]
+pub fn grain_pair_close(
+    s: &GrainState,
+    i: usize,
+    j: usize,
+    d: Vec3,
+    dt: f64,
+    roll: bool,
+) -> Option<GrainPair> {
     let (ri, rj) = (s.radius[i], s.radius[j]);
     let dist2 = d.length_squared();
     let rsum = ri + rj;
-    if dist2 >= rsum * rsum || dist2 == 0.0 {
+    if dist2 == 0.0 {
         return None;
     }
     let dist = dist2.sqrt();

@@ -115,9 +115,8 @@ impl Simulation {
     /// for the whole of it when the steps run on one thread anyway (one worker, or fewer
     /// than [`PARALLEL_MIN_GRAINS`] grains): each `step` would otherwise hand its work to
     /// the pool and wait, a thread wake-up per step (settle.json: 9.3 s → 4.7 s). With
-    /// several workers at work the steps enter the pool one by one: a loop run on one of
-    /// the workers left the others asleep between the step's parallel parts, and two
-    /// threads ran slower than one (bed bench: 0.21 against 0.19 µs per particle-step).
+    /// several workers at work, [`Self::advance`] enters the pool once per call as a team
+    /// (`backend::engine::team`), from the caller's thread.
     pub fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Simulation) -> R + Send) -> R {
         match self.backend.pool() {
             Some(pool)

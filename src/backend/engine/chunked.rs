@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::neighbours::{Entry, Hist, NeighbourList};
 use crate::contact::{ContactState, PairTable};
-use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_for};
+use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_close};
 use crate::math::Vec3;
 
 /// The output of a cross pair (evaluated before the chunks that use it).
@@ -45,15 +45,15 @@ pub(super) fn eval_entry(
     correct: bool,
 ) -> Option<(PairForces, f64)> {
     let (i, j) = (e.i as usize, e.j as usize);
-    let rsum = s.radius[i] + s.radius[j];
-    if (s.x[j] - s.x[i]).length_squared() >= rsum * rsum {
+    let (d, rsum) = (s.x[j] - s.x[i], s.radius[i] + s.radius[j]);
+    if d.length_squared() >= rsum * rsum {
         if *active {
             *active = false;
             *state = ContactState::default();
         }
         return None;
     }
-    eval_close(s, i, j, active, state, laws, dt, correct)
+    eval_close(s, (i, j), d, active, state, laws, dt, correct)
 }
 
 /// [`eval_entry`] for a pair whose centres are closer than the sum of the radii.
@@ -61,15 +61,15 @@ pub(super) fn eval_entry(
 #[allow(clippy::too_many_arguments)]
 fn eval_close(
     s: &GrainState,
-    i: usize,
-    j: usize,
+    (i, j): (usize, usize),
+    d: Vec3,
     active: &mut bool,
     state: &mut ContactState,
     laws: &PairTable,
     dt: f64,
     correct: bool,
 ) -> Option<(PairForces, f64)> {
-    match grain_pair_for(s, i, j, dt, laws.uses_roll_inertia()) {
+    match grain_pair_close(s, i, j, d, dt, laws.uses_roll_inertia()) {
         Some(c) => {
             let law = laws.get(s.material[i], s.material[j]);
             let p = evaluate_pair(&c, law, state, !*active, dt, correct);

@@ -11,6 +11,10 @@
 //! entry (which also holds its history), each grain's wall contacts into its own slot, and
 //! each grain then sums its entries in a fixed order. No floating-point sum depends on how
 //! the work was split, so results are bit-identical for any number of threads.
+//!
+//! On several threads, whole runs of steps (`Backend::advance`) go to a team
+//! (`team.rs`, `team_step.rs`): the threads enter the work once and wait for each other at
+//! spinning barriers between the phases of each step, instead of one rayon region per loop.
 
 mod chunked;
 mod neighbours;

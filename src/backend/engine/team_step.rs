@@ -2,15 +2,15 @@
 //! wall pass and the chunked pair evaluation as phases of one team, with one entry into
 //! the thread pool per run of steps instead of several per step.
 //!
-//! Each step, every member:
-//! 1. kicks and drifts its own grains (`VelocityVerlet::drift`, `drift_spin`) and notes
-//!    whether one has moved more than half the skin; if any has, the run of steps ends
-//!    there and the caller rebuilds the list (on the pool, as the per-step path does),
-//!    then starts a new run at the force evaluation;
-//! 2. zeroes its grains' forces and evaluates their wall contacts;
-//! 3. evaluates cross pairs of the chunks it claims (`chunked::cross_chunk`);
-//! 4. gathers the chunks it claims (`chunked::gather_chunk`);
-//! 5. gives its grains the final kick and checks them for non-finite values.
+//! Each step, every member, on the work it claims (blocks of grains, chunks of pairs):
+//! 1. kicks and drifts grains (`VelocityVerlet::drift`, `drift_spin`) and notes whether
+//!    one has moved more than half the skin; if any has, the run of steps ends there and
+//!    the caller rebuilds the list (on the pool, as the per-step path does), then starts
+//!    a new run at the force evaluation;
+//! 2. zeroes grains' forces and evaluates their wall contacts;
+//! 3. evaluates the cross pairs of chunks (`chunked::cross_chunk`);
+//! 4. gathers chunks (`chunked::gather_chunk`);
+//! 5. gives grains the final kick and checks them for non-finite values.
 //!
 //! A barrier separates the phases. Every grain and every pair receives exactly the
 //! arithmetic of the per-step path (the same functions, in the same order per grain), so
@@ -170,8 +170,8 @@ impl<S: Search> Engine<S> {
         let (fp, tp, ip) = (Parts::new(&mut f), Parts::new(&mut t), Parts::new(&mut imp));
         let sp: *mut GrainState = s;
         // SAFETY: `s` outlives the team and none of its vectors is resized meanwhile; the
-        // members write x, v, v_pred, w, w_pred, q through these parts, each its own
-        // grains, only in the integrator phases
+        // members write x, v, v_pred, w, w_pred, q through these parts only in the
+        // integrator phases, each the grain blocks it claimed
         let (xp, vp, vpp, wp, wpp, qp) = unsafe {
             (
                 Parts::new(&mut (*sp).x),

@@ -47,10 +47,7 @@ pub(super) fn eval_entry(
     let (i, j) = (e.i as usize, e.j as usize);
     let (d, rsum) = (s.x[j] - s.x[i], s.radius[i] + s.radius[j]);
     if d.length_squared() >= rsum * rsum {
-        if *active {
-            *active = false;
-            *state = ContactState::default();
-        }
+        ended(active, state);
         return None;
     }
     eval_close(s, (i, j), d, active, state, laws, dt, correct)
@@ -78,12 +75,18 @@ fn eval_close(
         }
         // coincident centres: no normal, no contact
         None => {
-            if *active {
-                *active = false;
-                *state = ContactState::default();
-            }
+            ended(active, state);
             None
         }
+    }
+}
+
+/// A listed pair that does not touch: its history, if it had one, ends.
+#[inline(always)]
+fn ended(active: &mut bool, state: &mut ContactState) {
+    if *active {
+        *active = false;
+        *state = ContactState::default();
     }
 }
 
@@ -288,12 +291,26 @@ pub(super) fn gather_chunk(
     st
 }
 
-/// The list split for a chunked evaluation: entries, histories and cross outputs (the
-/// last two mutable), the read-only index and the cross-slot cuts.
-#[allow(clippy::type_complexity)]
-pub(super) fn parts(
-    list: &mut NeighbourList,
-) -> (&[Entry], Hist<'_>, &mut [CrossOut], Index<'_>, &[usize]) {
+/// The list split for a chunked evaluation.
+pub(super) struct ListParts<'a> {
+    /// Entries (read-only while forces are evaluated).
+    pub entries: &'a [Entry],
+    /// Their histories.
+    pub hist: Hist<'a>,
+    /// Cross outputs.
+    pub out: &'a mut [CrossOut],
+    /// The read-only index.
+    pub idx: Index<'a>,
+    /// First cross slot of every chunk but the first.
+    pub slot_cuts: &'a [usize],
+    /// Positions at the last build.
+    pub x_ref: &'a [Vec3],
+    /// Skin (m).
+    pub skin: f64,
+}
+
+/// `list` split into its parts for a chunked evaluation.
+pub(super) fn parts(list: &mut NeighbourList) -> ListParts<'_> {
     let NeighbourList {
         entries,
         active,
@@ -304,19 +321,27 @@ pub(super) fn parts(
         own,
         rev_start,
         rev,
+        x_ref,
+        skin,
         ..
     } = list;
-    let idx = Index {
-        own,
-        rev_start,
-        rev,
-        slot,
-    };
-    let h = Hist {
-        active,
-        state: states,
-    };
-    (entries, h, out, idx, slot_cuts)
+    ListParts {
+        entries,
+        hist: Hist {
+            active,
+            state: states,
+        },
+        out,
+        idx: Index {
+            own,
+            rev_start,
+            rev,
+            slot,
+        },
+        slot_cuts,
+        x_ref,
+        skin: *skin,
+    }
 }
 
 /// [`Hist`] cut at the entry cut points.
@@ -345,7 +370,14 @@ pub(super) fn pairs_chunked(
     let lay = Layout::new(list, n_chunks);
     let bounds = &lay.bounds;
     let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
-    let (entries, mut h, out, idx, cuts_o) = parts(list);
+    let ListParts {
+        entries,
+        hist: mut h,
+        out,
+        idx,
+        slot_cuts: cuts_o,
+        ..
+    } = parts(list);
     let es_of = |c: usize| &entries[lay.entries(c, entries.len())];
     // 2. cross pairs into their outputs
     let cross_stats = split_hist(h.reborrow(), &lay.cuts_e)

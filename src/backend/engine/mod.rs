@@ -300,9 +300,20 @@ fn refresh<S: Search>(
     parallel: bool,
 ) {
     if list.stale(s, parallel) {
-        list.rebuild(s, search);
-        near.rebuild(walls, search, s, list.skin);
+        rebuild(list, near, walls, search, s);
     }
+}
+
+/// Rebuild the list and the near walls at the current positions.
+fn rebuild<S: Search>(
+    list: &mut NeighbourList,
+    near: &mut NearWalls,
+    walls: &[EngineWall],
+    search: &mut S,
+    s: &GrainState,
+) {
+    list.rebuild(s, search);
+    near.rebuild(walls, search, s, list.skin);
 }
 
 fn zero(v: &mut [Vec3]) {

@@ -20,11 +20,11 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::chunked::{Index, Layout, cross_chunk, gather_chunk};
+use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
 use super::neighbours::Hist;
 use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass};
-use super::{Engine, NeighbourList, Search};
+use super::{Engine, Search, rebuild};
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 
@@ -90,10 +90,7 @@ impl<S: Search> Engine<S> {
                 pool,
                 ..
             } = self;
-            pool.install(|| {
-                list.rebuild(s, search);
-                near.rebuild(walls, search, s, list.skin);
-            });
+            pool.install(|| rebuild(list, near, walls, search, s));
             drift = false;
         }
         taken
@@ -120,36 +117,23 @@ impl<S: Search> Engine<S> {
             step: base_step,
             ..
         } = self;
-        let NeighbourList {
+        let ListParts {
             entries,
-            active,
-            states,
+            hist,
             out,
-            slot,
+            idx,
             slot_cuts,
-            own,
-            rev_start,
-            rev,
             x_ref,
             skin,
-            ..
-        } = list;
-        let idx = Index {
-            own,
-            rev_start,
-            rev,
-            slot,
-        };
-        let half_skin2 = 0.25 * *skin * *skin;
-        let x_ref: &[Vec3] = x_ref;
+        } = parts(list);
+        let half_skin2 = 0.25 * skin * skin;
         let n_entries = entries.len();
         let n_out = out.len();
         let out_range = |c: usize| {
             let lo = if c == 0 { 0 } else { slot_cuts[c - 1] };
             lo..slot_cuts.get(c).copied().unwrap_or(n_out)
         };
-        let entries: &[super::neighbours::Entry] = entries;
-        let (active, states) = (Parts::new(active), Parts::new(states));
+        let (active, states) = (Parts::new(hist.active), Parts::new(hist.state));
         // SAFETY: the histories of the entries `r`, claimed once in the phase
         let hist = |r: Range<usize>| unsafe {
             Hist {

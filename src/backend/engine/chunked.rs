@@ -189,10 +189,10 @@ impl Layout {
 /// The read-only parts of the list a chunk's gather needs.
 #[derive(Clone, Copy)]
 pub(super) struct Index<'a> {
-    pub own: &'a [u32],
-    pub rev_start: &'a [u32],
-    pub rev: &'a [u32],
-    pub slot: &'a [u32],
+    own: &'a [u32],
+    rev_start: &'a [u32],
+    rev: &'a [u32],
+    slot: &'a [u32],
 }
 
 /// Step 2 for one chunk: its cross entries `es` (the second grain at or past `g_hi`) into

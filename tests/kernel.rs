@@ -42,6 +42,7 @@ fn bed_on_mesh_floor() -> mixdem::model::Model {
     }
     let triangles = (0..8u32).map(|k| [0, 1 + k, 1 + (k + 1) % 8]).collect();
     m.walls[0] = Wall {
+        removed_at_s: None,
         name: "mesh floor".into(),
         material: 1,
         shape: WallShape::Mesh {
@@ -273,6 +274,7 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
         Vec3::ZERO,
     );
     let drum = Wall {
+        removed_at_s: None,
         name: "drum".into(),
         material: 1,
         shape: WallShape::Cylinder {

@@ -98,6 +98,7 @@ fn sim_on(floor: Option<Arc<TriMeshData>>, x: Vec3, v: Vec3, w: Vec3, gravity: V
     let wall = match floor {
         None => plane(Vec3::ZERO, Vec3::Z, 1),
         Some(mesh) => Wall {
+            removed_at_s: None,
             name: "mesh".into(),
             material: 1,
             shape: WallShape::Mesh {

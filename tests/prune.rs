@@ -154,6 +154,7 @@ fn zero_rolling_friction_and_frictionless_walls_pruned_equal_unpruned() {
 fn mesh_wall() -> Wall {
     use mixdem::geometry::mesh::TriMeshData;
     Wall {
+        removed_at_s: None,
         name: "mesh".into(),
         material: 1,
         shape: WallShape::Mesh {

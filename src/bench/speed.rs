@@ -70,6 +70,7 @@ pub fn bed_model() -> Model {
         mu_rolling: 0.0,
     };
     let plane = |name: &str, point: Vec3, normal: Vec3| Wall {
+        removed_at_s: None,
         name: name.into(),
         material: 0,
         shape: WallShape::Plane { point, normal },
@@ -97,6 +98,7 @@ pub fn bed_model() -> Model {
         grains,
         walls,
         control: RunControl {
+            sink_below_z_m: None,
             duration_s: 4000.0 * BED_DT_S,
             settle_s: 4000.0 * BED_DT_S,
             dt: TimeStepChoice::Fixed { dt_s: BED_DT_S },
@@ -163,6 +165,7 @@ pub fn blade_model() -> Model {
         .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
         .collect();
     m.walls.push(Wall {
+        removed_at_s: None,
         name: "blade".into(),
         material: 0,
         shape: WallShape::Mesh {

@@ -45,6 +45,11 @@ pub struct GrainState {
     /// Impulse corrections of contacts that start or end within the step (N s), added to
     /// the velocity in the final kick (see `Interactions::edge_impulse`).
     pub impulse: Vec<Vec3>,
+    /// Grains that have left the scene through a sink (`run.sink_below_z_m`): they keep
+    /// their index (ids stay stable) but take part in no contact, energy, speed or output.
+    pub removed: Vec<bool>,
+    /// How many grains are removed.
+    pub removed_count: usize,
 }
 
 impl GrainState {
@@ -83,7 +88,31 @@ impl GrainState {
             f: vec![Vec3::ZERO; n],
             t: vec![Vec3::ZERO; n],
             impulse: vec![Vec3::ZERO; n],
+            removed: vec![false; n],
+            removed_count: 0,
         }
+    }
+
+    /// Whether grain `i` takes part in the scene (has not left it through a sink).
+    #[inline]
+    pub fn present(&self, i: usize) -> bool {
+        self.removed_count == 0 || !self.removed[i]
+    }
+
+    /// Remove grain `i` from the scene (see [`Self::removed`]); its velocity and spin are
+    /// zeroed.
+    pub fn remove(&mut self, i: usize) {
+        if !self.removed[i] {
+            self.removed[i] = true;
+            self.removed_count += 1;
+            self.v[i] = Vec3::ZERO;
+            self.w[i] = Vec3::ZERO;
+        }
+    }
+
+    /// The indices of the grains present.
+    pub fn present_grains(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.present(i))
     }
 
     /// Number of grains.
@@ -98,28 +127,22 @@ impl GrainState {
 
     /// Translational kinetic energy Σ ½ m v² (J).
     pub fn ke_trans(&self) -> f64 {
-        self.mass
-            .iter()
-            .zip(&self.v)
-            .map(|(m, v)| 0.5 * m * v.length_squared())
+        self.present_grains()
+            .map(|i| 0.5 * self.mass[i] * self.v[i].length_squared())
             .sum()
     }
 
     /// Rotational kinetic energy Σ ½ I ω² (J).
     pub fn ke_rot(&self) -> f64 {
-        self.inertia
-            .iter()
-            .zip(&self.w)
-            .map(|(i, w)| 0.5 * i * w.length_squared())
+        self.present_grains()
+            .map(|i| 0.5 * self.inertia[i] * self.w[i].length_squared())
             .sum()
     }
 
     /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
     pub fn pe_grav(&self, gravity: Vec3) -> f64 {
-        self.mass
-            .iter()
-            .zip(&self.x)
-            .map(|(m, x)| -m * gravity.dot(*x))
+        self.present_grains()
+            .map(|i| -self.mass[i] * gravity.dot(self.x[i]))
             .sum()
     }
 }

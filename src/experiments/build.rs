@@ -77,6 +77,7 @@ pub fn model(
         grains,
         walls,
         control: RunControl {
+            sink_below_z_m: None,
             duration_s: 1.0,
             settle_s: 0.0,
             dt: TimeStepChoice::Auto {
@@ -93,6 +94,7 @@ pub fn model(
 /// A plane wall of material `material`.
 pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
+        removed_at_s: None,
         name: "plane".into(),
         material,
         shape: WallShape::Plane { point, normal },

@@ -376,6 +376,7 @@ pub fn drum_kinetic_energy(
         }
     }
     let drum = Wall {
+        removed_at_s: None,
         name: "drum".into(),
         material: 1,
         shape: WallShape::Cylinder {

@@ -19,6 +19,9 @@ pub struct Rebound {
     pub v_x: f64,
     /// ω_y after (rad/s).
     pub w_y: f64,
+    /// The tangential force was at the Coulomb limit μ F_n at every step the contact was
+    /// closed (gross sliding throughout: the regime the rigid-body formulas describe).
+    pub slid_throughout: bool,
 }
 
 /// What hits what.
@@ -46,6 +49,7 @@ pub fn impact(
     safety: f64,
     backend: BackendKind,
 ) -> Rebound {
+    let mu = m.mu_dynamic;
     let mut heavy = m.clone();
     heavy.density_kg_m3 *= 1000.0;
     heavy.name = "heavy".into();
@@ -89,6 +93,7 @@ pub fn impact(
         st.grain_contacts + st.wall_contacts > 0
     };
     let mut touched = false;
+    let mut slid_throughout = true;
     for _ in 0..10_000_000 {
         s.step();
         let t = touching(&s);
@@ -96,10 +101,17 @@ pub fn impact(
         if touched && !t {
             break;
         }
+        if t {
+            // one contact, normal along z: F_n = |f_z|, F_t = the force in the plane
+            let f = s.state.f[0];
+            let f_t = (f.x * f.x + f.y * f.y).sqrt();
+            slid_throughout &= f_t >= (1.0 - 1e-9) * mu * f.z.abs();
+        }
     }
     Rebound {
         v_x: s.state.v[0].x,
         w_y: s.state.w[0].y,
+        slid_throughout,
     }
 }
 
@@ -131,5 +143,6 @@ pub fn sliding_reference(
     Some(Rebound {
         v_x: v_t - sign * dv,
         w_y: w0 + sign * 2.5 * dv / r,
+        slid_throughout: true,
     })
 }

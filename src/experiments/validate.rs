@@ -9,22 +9,18 @@
 //!   spheres on a plane for e = 0.2…1, within 1%;
 //! - test 4, oblique impacts of an Al-oxide sphere on an Al-alloy plane: on the sliding
 //!   branch (tan θ ≥ 3.5 μ(1+e), θ ≥ 32.5°) the rebound spin and the tangential
-//!   restitution within 2% of the rigid-body formulas; below it, where Mindlin's
-//!   compliance reverses the contact point's tangential velocity, its sign;
+//!   restitution within 2% of the rigid-body formulas; below it the sign of the contact
+//!   point's tangential velocity after over before: kept at 1° (the contact sticks
+//!   throughout and turns through about one full tangential oscillation), reversed by
+//!   micro-slip at 10° and 20°;
 //! - an incline: a sphere rolls at 5/7 g sin θ below the friction limit and slides at
 //!   g (sin θ − μ_d cos θ) above it, within 1% (the closed forms hold for a rigid contact;
 //!   the soft one's rolling resistance from its tilted overlap is far below that).
-//!
-//! - tests 5–8 on their sliding branches: test 5 (e = 1) within 2% of Ψ2 = Ψ1 − 7; tests
-//!   6–8 (e = 0.5) against ω' = ω0 − 2.5 μ(1+e) V_n / R and v_t' = μ(1+e) V_n. These fail
-//!   (v_t' 4–13% low at dt = 0.2 of the limit, 19% low as dt → 0) and are left out of
-//!   the quick subset: the tangential law keeps its dashpot inside the spring history
-//!   when it caps the force (−k ξ = F_cap + c v_t, the rescaling of
-//!   LAMMPS' granular history pair styles), so while the slip
-//!   decelerates the trial force falls below μ F_n and the contact sticks for part of a
-//!   slide; the friction impulse is then short of μ ∫F_n dt (measured: ∫F_t dt = 0.098 m
-//!   against μ ∫F_n dt = 0.12 m for T6 Al alloy at ω0 = 7 rad/s; with e = 0.9 the
-//!   shortfall is 0.3%, with e = 1 there is none). Their sticking branches are not checked.
+//! - tests 5–8: whether the tangential force stays at μ F_n for the whole contact, against
+//!   the rigid-body limit (Ψ1 ≥ 7, ω0 ≥ 4.2 rad/s); on the sliding branch the rigid-body
+//!   impulses within 2% (test 5: Δv_x = μ(1+e) V_n and R Δω = 2.5 μ(1+e) V_n; tests 6–8:
+//!   ω' = ω0 − 2.5 μ(1+e) V_n / R and v_t' = μ(1+e) V_n); on the sticking branch the
+//!   reversal of the contact point's tangential velocity (Ψ2 < 0; v_t − R ω < 0 after).
 //!
 //! - energy: the elastic gas of `gas.rs`, kinetic energy between collisions within 1e-3 of
 //!   its start over 1e5 steps (validation.md §6).
@@ -52,6 +48,10 @@ pub enum Tolerance {
     Relative(f64),
     /// The measured value must be below zero (a sign change).
     Negative,
+    /// The measured value must be above zero (no sign change).
+    Positive,
+    /// The measured value must be at least this (a bound, e.g. Coulomb's).
+    AtLeast(f64),
     /// The measured value must be at most this (an error bound).
     AtMost(f64),
 }
@@ -81,7 +81,9 @@ impl Check {
                 (self.measured - self.expected).abs() <= t * self.expected.abs()
             }
             Tolerance::Negative => self.measured < 0.0,
+            Tolerance::Positive => self.measured > 0.0,
             Tolerance::AtMost(m) => self.measured <= m,
+            Tolerance::AtLeast(m) => self.measured >= m,
         }
     }
 
@@ -90,7 +92,9 @@ impl Check {
         match self.tolerance {
             Tolerance::Relative(t) => format!("{}%", 100.0 * t),
             Tolerance::Negative => "< 0".into(),
+            Tolerance::Positive => "> 0".into(),
             Tolerance::AtMost(m) => format!("<= {m:e}"),
+            Tolerance::AtLeast(m) => format!(">= {m}"),
         }
     }
 }
@@ -221,11 +225,23 @@ fn chung_ooi_4(quick: bool, b: BackendKind, add: &mut impl FnMut(Check)) {
             Tolerance::Relative(0.02),
         ));
     }
-    let sticking: &[f64] = if quick { &[10.0] } else { &[5.0, 10.0, 20.0] };
-    for &theta in sticking {
+    // the sticking branch (validation.md §4): at 1° the contact sticks throughout, and after
+    // about one full tangential oscillation of the stuck contact (Hertz–Mindlin stick with
+    // these materials, integrated alone: +0.94 undamped) its point keeps its direction; at
+    // 10° and 20° micro-slip reverses it. 5° is between the two (+0.68, not checked).
+    let sticking: &[(f64, Tolerance)] = if quick {
+        &[(10.0, Tolerance::Negative)]
+    } else {
+        &[
+            (1.0, Tolerance::Positive),
+            (10.0, Tolerance::Negative),
+            (20.0, Tolerance::Negative),
+        ]
+    };
+    for &(theta, tol) in sticking {
         let (w, ratio) = oblique_impact(theta, 0.2, b);
         // the contact point's tangential velocity after the impact, v_x − R ω_y, over its
-        // value before: Mindlin's compliance reverses it
+        // value before
         let v_t = 3.9 * theta.to_radians().sin();
         let cp = (ratio * v_t - r * w) / v_t;
         let case = format!("Chung-Ooi T4 theta={theta}");
@@ -235,7 +251,7 @@ fn chung_ooi_4(quick: bool, b: BackendKind, add: &mut impl FnMut(Check)) {
             "contact_point_vt_out_over_in",
             cp,
             0.0,
-            Tolerance::Negative,
+            tol,
         ));
     }
 }
@@ -247,23 +263,43 @@ fn chung_ooi_5_8(quick: bool, b: BackendKind, add: &mut impl FnMut(Check)) {
     // test 5: steel, R = 10 µm, V_n = 5 m/s, e = 1, μ = 0.3; Ψ1 = V_t/(μ V_n) ≥ 7 slides
     let steel = material("steel", 208e9, 0.30, 7850.0, 1.0, 0.3, 0.3);
     let (r, v_n, mu) = (1e-5, 5.0, 0.3);
-    let vts: &[f64] = if quick { &[15.0] } else { &[12.0, 15.0, 21.0] };
+    // Ψ1 = 4 and 6 stick for part of the contact (rigid limit: Ψ1 < 7), where compliance
+    // reverses the contact point (Ψ2 < 0); 8 and up slide throughout. On the sliding branch
+    // the two rigid-body impulse formulas are checked, Δv_x = μ(1+e) V_n and R Δω =
+    // 2.5 μ(1+e) V_n, rather than Ψ2 = Ψ1 − 7 itself: the torque arm is R − δ/2 (the contact
+    // point is at the overlap's mid-plane), which leaves R Δω short by the force-weighted
+    // mean δ/2R (0.5% here), and Ψ2 near the limit amplifies that (+2.7% at Ψ1 = 8).
+    let vts: &[f64] = if quick {
+        &[15.0]
+    } else {
+        &[6.0, 9.0, 12.0, 15.0, 21.0]
+    };
     for &vt in vts {
         let got = spin(steel.clone(), r, v_n, vt, 0.0, Partner::Plane, 0.2, b);
         let psi1 = vt / (mu * v_n);
         let psi2 = (got.v_x - r * got.w_y) / (mu * v_n);
         let case = format!("Chung-Ooi T5 steel psi1={psi1}");
-        add(check(&case, b, "psi2", psi2, psi1 - 7.0, tol));
+        let slides = psi1 >= 7.0;
+        add(gross_sliding(&case, b, got.slid_throughout, slides));
+        if slides {
+            let dv = mu * 2.0 * v_n;
+            add(check(&case, b, "dv_x_m_s", vt - got.v_x, dv, tol));
+            add(check(&case, b, "r_dw_m_s", r * got.w_y, 2.5 * dv, tol));
+        } else if psi1 > 2.0 {
+            add(check(&case, b, "psi2", psi2, 0.0, Tolerance::Negative));
+        }
     }
     // tests 6–8: R = 0.1 m, V_n = 0.2 m/s, e = 0.5, μ = 0.4; ω0 ≥ 4.2 rad/s slides
     let al = material("Al alloy", 70e9, 0.33, 2700.0, 0.5, 0.4, 0.4);
     let nylon = material("nylon", 2.5e9, 0.40, 1000.0, 0.5, 0.4, 0.4);
     let copper = material("copper", 120e9, 0.35, 8900.0, 0.5, 0.4, 0.4);
-    // not in the quick subset: these fail (see the module docs)
-    if quick {
-        return;
-    }
-    let w0s: &[f64] = &[7.0, 14.0, 21.0];
+    // ω0 = 3 and 4 rad/s stick for part of the contact (rigid limit 4.2 rad/s), where
+    // compliance reverses the contact point's tangential velocity; 5 and up slide throughout
+    let w0s: &[f64] = if quick {
+        &[3.0, 14.0]
+    } else {
+        &[3.0, 4.0, 5.0, 7.0, 14.0, 21.0]
+    };
     let runs = [
         ("T6", Partner::Plane, [&al, &nylon]),
         ("T7", Partner::Twin, [&al, &copper]),
@@ -273,14 +309,31 @@ fn chung_ooi_5_8(quick: bool, b: BackendKind, add: &mut impl FnMut(Check)) {
         for m in mats {
             for &w0 in w0s {
                 let got = spin(m.clone(), 0.1, 0.2, 0.0, w0, partner, 0.2, b);
-                let want = sliding_reference(0.1, 0.2, 0.0, w0, 0.5, 0.4, partner)
-                    .expect("ω0 ≥ 4.2 rad/s slides");
+                let want = sliding_reference(0.1, 0.2, 0.0, w0, 0.5, 0.4, partner);
                 let case = format!("Chung-Ooi {test} {} w0={w0}", m.name);
-                add(check(&case, b, "omega_rad_s", got.w_y, want.w_y, tol));
-                add(check(&case, b, "v_t_out_m_s", got.v_x, want.v_x, tol));
+                add(gross_sliding(&case, b, got.slid_throughout, want.is_some()));
+                match want {
+                    Some(want) => {
+                        add(check(&case, b, "omega_rad_s", got.w_y, want.w_y, tol));
+                        add(check(&case, b, "v_t_out_m_s", got.v_x, want.v_x, tol));
+                    }
+                    None => {
+                        // the contact point's velocity after over before (−R ω0)
+                        let cp = (got.v_x - 0.1 * got.w_y) / (-0.1 * w0);
+                        let q = "contact_point_vt_out_over_in";
+                        add(check(&case, b, q, cp, 0.0, Tolerance::Negative));
+                    }
+                }
             }
         }
     }
+}
+
+/// Whether the tangential force stayed at μ F_n for the whole contact (1) or not (0),
+/// against the rigid-body regime (`slides`).
+fn gross_sliding(case: &str, b: BackendKind, measured: bool, slides: bool) -> Check {
+    let (m, e) = (f64::from(u8::from(measured)), f64::from(u8::from(slides)));
+    check(case, b, "slides_throughout", m, e, Tolerance::Relative(0.0))
 }
 
 /// The incline: rolling below the friction limit tan θ < 3.5 μ_s, sliding above it.
@@ -351,7 +404,7 @@ pub fn error_over_tolerance(c: &Check) -> Option<f64> {
     match c.tolerance {
         Tolerance::Relative(t) => Some((c.measured - c.expected).abs() / (t * c.expected.abs())),
         Tolerance::AtMost(m) => Some(c.measured / m),
-        Tolerance::Negative => None,
+        Tolerance::Negative | Tolerance::Positive | Tolerance::AtLeast(_) => None,
     }
 }
 

@@ -25,6 +25,7 @@ fn material(name: &str, young: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
 
 fn plane(name: &str, point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
+        removed_at_s: None,
         name: name.into(),
         material,
         shape: WallShape::Plane { point, normal },
@@ -80,6 +81,7 @@ pub(super) fn box_model(n: usize, layers: usize, d: f64) -> Model {
         clamp_attractive: true,
     };
     let control = RunControl {
+        sink_below_z_m: None,
         duration_s: 0.1,
         settle_s: 0.0,
         dt: TimeStepChoice::Auto { safety: 0.2 },
@@ -184,6 +186,7 @@ fn cylinders_and_meshes() {
     let mut m = box_model(2, 1, 0.01);
     m.walls = vec![
         Wall {
+            removed_at_s: None,
             name: "silo".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -197,6 +200,7 @@ fn cylinders_and_meshes() {
             },
         },
         Wall {
+            removed_at_s: None,
             name: "tube".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -210,6 +214,7 @@ fn cylinders_and_meshes() {
             },
         },
         Wall {
+            removed_at_s: None,
             name: "drum".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -223,6 +228,7 @@ fn cylinders_and_meshes() {
             },
         },
         Wall {
+            removed_at_s: None,
             name: "tri".into(),
             material: 0,
             shape: WallShape::Mesh {
@@ -292,6 +298,7 @@ fn unsupported_models_are_refused_with_the_reason() {
 
     let mut m = base.clone();
     m.walls = vec![Wall {
+        removed_at_s: None,
         name: "lying".into(),
         material: 1,
         shape: WallShape::Cylinder {

@@ -49,6 +49,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
         *p += Vec3::new(0.05, 0.05, 0.0);
     }
     let silo = |name: &str, radius_m: f64, orifice_radius_m: f64| Wall {
+        removed_at_s: None,
         name: name.into(),
         material: 1,
         shape: WallShape::Cylinder {
@@ -70,6 +71,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
         triangles: vec![[0, 1, 2]],
     };
     let floor = Wall {
+        removed_at_s: None,
         name: "catch".into(),
         material: 1,
         shape: WallShape::Mesh {
@@ -106,6 +108,7 @@ fn liggghts_turns_a_rotating_cylinder_the_same_way() {
     }
     m.grains.velocity.iter_mut().for_each(|v| *v = Vec3::ZERO);
     m.walls = vec![Wall {
+        removed_at_s: None,
         name: "turntable".into(),
         material: 1,
         shape: WallShape::Cylinder {

@@ -81,6 +81,8 @@ pub struct RunControl {
     pub write_particles: bool,
     /// Seed for every random choice of the run (insertion positions, sizes, species).
     pub seed: u64,
+    /// Grains below this z (m) leave the scene at each output (None: no sink).
+    pub sink_below_z_m: Option<f64>,
 }
 
 /// A complete validated run description.

@@ -53,4 +53,7 @@ pub struct Wall {
     pub material: u16,
     /// Shape.
     pub shape: WallShape,
+    /// Time at which the wall is taken away (s): a gate, e.g. the plate under a silo's
+    /// orifice. None: the wall stays for the whole run.
+    pub removed_at_s: Option<f64>,
 }

@@ -15,7 +15,7 @@ pub fn write_particles(path: &Path, s: &GrainState) -> Result<(), OutputError> {
 pub fn particles_csv(s: &GrainState) -> String {
     let mut out = String::with_capacity(160 * (s.len() + 1));
     out.push_str("id,species,r_m,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s\n");
-    for i in 0..s.len() {
+    for i in s.present_grains() {
         let (x, v, w) = (s.x[i], s.v[i], s.w[i]);
         let _ = writeln!(
             out,

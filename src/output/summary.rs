@@ -29,9 +29,13 @@ pub struct SummaryRow {
     pub coordination: f64,
     /// Largest grain speed (m/s).
     pub max_speed_m_s: f64,
+    /// Grains gone through the sink so far.
+    pub removed: usize,
+    /// Their mass (kg): a silo's discharged mass.
+    pub removed_kg: f64,
 }
 
-const HEADER: &str = "t_s,step,ke_trans_J,ke_rot_J,pe_grav_J,contacts,wall_contacts,max_overlap_over_d,coordination,max_speed_m_s\n";
+const HEADER: &str = "t_s,step,ke_trans_J,ke_rot_J,pe_grav_J,contacts,wall_contacts,max_overlap_over_d,coordination,max_speed_m_s,removed,removed_kg\n";
 
 /// Appends rows to `summary.csv`.
 pub struct SummaryWriter {
@@ -87,7 +91,7 @@ impl SummaryWriter {
     /// Append one row and flush it.
     pub fn write(&mut self, r: &SummaryRow) -> Result<(), OutputError> {
         let line = format!(
-            "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e}\n",
+            "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{},{:e}\n",
             r.t_s,
             r.step,
             r.ke_trans_j,
@@ -97,7 +101,9 @@ impl SummaryWriter {
             r.wall_contacts,
             r.max_overlap_over_d,
             r.coordination,
-            r.max_speed_m_s
+            r.max_speed_m_s,
+            r.removed,
+            r.removed_kg
         );
         self.write_raw(&line)
     }

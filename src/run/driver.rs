@@ -223,7 +223,17 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
         at.ke_peak_j = at.ke_peak_j.max(at.ke_now_j);
         Ok(())
     };
+    let sink = |s: &mut crate::dynamics::GrainState| {
+        if let Some(z) = model.control.sink_below_z_m {
+            for i in 0..s.len() {
+                if s.present(i) && s.x[i].z < z {
+                    s.remove(i);
+                }
+            }
+        }
+    };
     if !resumed {
+        sink(&mut sim.state);
         output(&sim, &mut at, &mut writer)?;
     }
     // the checkpoint goes through the writer's queue after the frames before it: once it
@@ -264,6 +274,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
                 break;
             }
             if n % every == 0 || n == steps {
+                sink(&mut sim.state);
                 output(sim, &mut at, &mut writer)?;
                 bar.set_position(n);
                 bar.set_message(format!("t = {:.4} s", sim.state.time));
@@ -337,12 +348,14 @@ fn summary_row(sim: &Simulation, model: &Model) -> SummaryRow {
         contacts: st.grain_contacts,
         wall_contacts: st.wall_contacts,
         max_overlap_over_d: st.max_overlap_over_d,
-        coordination: if s.is_empty() {
+        coordination: if s.len() == s.removed_count {
             0.0
         } else {
-            2.0 * st.grain_contacts as f64 / s.len() as f64
+            2.0 * st.grain_contacts as f64 / (s.len() - s.removed_count) as f64
         },
-        max_speed_m_s: s.v.iter().map(|v| v.length()).fold(0.0, f64::max),
+        max_speed_m_s: s.present_grains().map(|i| s.v[i].length()).fold(0.0, f64::max),
+        removed: s.removed_count,
+        removed_kg: (0..s.len()).filter(|&i| s.removed[i]).map(|i| s.mass[i]).sum(),
     }
 }
 

@@ -191,6 +191,11 @@ pub struct RunSpec {
     /// Seed of every random choice (insertion, sizes, species). Default 1.
     #[serde(default = "default_seed")]
     pub seed: u64,
+    /// A sink: grains whose centre falls below this height (m, along z) leave the scene,
+    /// checked at every output (a silo's discharge; `discharge.csv` counts them). Default:
+    /// none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sink_below_z_m: Option<f64>,
 }
 
 fn default_seed() -> u64 {

@@ -27,6 +27,10 @@ pub struct WallSpec {
     /// Static triangle mesh read from an STL or OBJ file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshWallSpec>,
+    /// Take the wall away at this time (s, ≥ 0): a gate, such as the plate under a silo's
+    /// orifice that opens it. Default: the wall stays for the whole run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub removed_at_s: Option<f64>,
 }
 
 /// An infinite plane; grains live on the side its normal points to.

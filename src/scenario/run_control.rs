@@ -61,6 +61,16 @@ pub(crate) fn run_control(
         output_interval_s,
         write_particles: run.particles,
         seed: run.seed,
+        sink_below_z_m: match run.sink_below_z_m {
+            Some(z) if !z.is_finite() => {
+                return Err(cx.invalid(
+                    "run.sink_below_z_m",
+                    "is not a finite height",
+                    "give the height in m below which grains leave, e.g. -0.1",
+                ));
+            }
+            z => z,
+        },
     })
 }
 

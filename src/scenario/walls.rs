@@ -35,6 +35,14 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
             return Err(cx.invalid(format!("{base}.name"), "is empty", "give the wall a name"));
         }
         let material = cx.lookup(&format!("{base}.material"), &w.material, &known, "material")?;
+        let removed_at_s = match w.removed_at_s {
+            Some(t) => Some(cx.non_negative(
+                &format!("{base}.removed_at_s"),
+                t,
+                "the time the wall is taken away",
+            )?),
+            None => None,
+        };
         let given: Vec<&str> = [
             ("plane", w.plane.is_some()),
             ("box", w.cuboid.is_some()),
@@ -60,6 +68,7 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
         }
         let mut add = |name: String, shape: WallShape| {
             out.push(Wall {
+                removed_at_s,
                 name,
                 material,
                 shape,

@@ -92,6 +92,8 @@ pub struct Engine<S: Search> {
     search: S,
     list: NeighbourList,
     walls: Vec<EngineWall>,
+    /// Each wall's removal time (s; infinite for a wall that stays).
+    until: Vec<f64>,
     near: NearWalls,
     pool: Arc<rayon::ThreadPool>,
     step: u64,
@@ -110,6 +112,11 @@ impl<S: Search> Engine<S> {
             search,
             list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
             walls: engine_walls(model),
+            until: model
+                .walls
+                .iter()
+                .map(|w| w.removed_at_s.unwrap_or(f64::INFINITY))
+                .collect(),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
             pool: Arc::new(pool.build().unwrap_or_else(|_| {
@@ -204,6 +211,7 @@ impl<S: Search> Engine<S> {
     fn wall_pass<'a>(&'a self, ia: &'a Interactions) -> WallPass<'a, S> {
         WallPass {
             walls: &self.walls,
+            until: &self.until,
             search: &self.search,
             wall_material: &ia.wall_material,
             laws: &ia.laws,
@@ -274,6 +282,7 @@ impl<S: Search> Engine<S> {
             search,
             list,
             walls,
+            until,
             near,
             pool,
             step,
@@ -284,6 +293,7 @@ impl<S: Search> Engine<S> {
             refresh(list, near, walls, search, s, true);
             let pass = WallPass {
                 walls,
+                until,
                 search,
                 wall_material: &ia.wall_material,
                 laws,

@@ -83,6 +83,8 @@ pub struct NeighbourList {
     pub skin: f64,
     /// Number of builds so far.
     pub builds: u64,
+    /// Grains removed at the last build (a removal forces the next one).
+    removed: usize,
 }
 
 impl NeighbourList {
@@ -121,15 +123,23 @@ impl NeighbourList {
         use rayon::prelude::*;
         let limit = 0.25 * self.skin * self.skin;
         let moved = |(x, r): (&Vec3, &Vec3)| (*x - *r).length_squared() > limit;
-        self.x_ref.len() != s.len()
-            || if parallel {
-                s.x.par_iter()
-                    .zip(self.x_ref.par_iter())
-                    .with_min_len(4096)
-                    .any(moved)
-            } else {
-                s.x.iter().zip(&self.x_ref).any(moved)
-            }
+        if self.x_ref.len() != s.len() || self.removed != s.removed_count {
+            return true;
+        }
+        if s.removed_count > 0 {
+            // grains gone through a sink fall on with no contacts: they do not count
+            let moved = |((x, r), gone): ((&Vec3, &Vec3), &bool)| !gone && moved((x, r));
+            let mut all = s.x.iter().zip(&self.x_ref).zip(&s.removed);
+            return all.any(moved);
+        }
+        if parallel {
+            s.x.par_iter()
+                .zip(self.x_ref.par_iter())
+                .with_min_len(4096)
+                .any(moved)
+        } else {
+            s.x.iter().zip(&self.x_ref).any(moved)
+        }
     }
 
     /// Rebuild from the candidates of `search`: keep the pairs closer than
@@ -148,8 +158,13 @@ impl NeighbourList {
         cand.retain(|&[i, j]| {
             let (i, j) = (i as usize, j as usize);
             let cut = s.radius[i] + s.radius[j] + skin;
-            i < j && j < n && (s.x[j] - s.x[i]).length_squared() < cut * cut
+            i < j
+                && j < n
+                && s.present(i)
+                && s.present(j)
+                && (s.x[j] - s.x[i]).length_squared() < cut * cut
         });
+        self.removed = s.removed_count;
         // counting sort by first grain, then each grain's partners in order
         let mut own = vec![0u32; n + 1];
         for &[i, _] in &cand {

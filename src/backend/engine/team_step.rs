@@ -123,6 +123,7 @@ impl<S: Search> Engine<S> {
             search,
             list,
             walls,
+            until,
             near,
             pool,
             step: base_step,
@@ -339,6 +340,7 @@ impl<S: Search> Engine<S> {
                     let st = unsafe { shared.get() };
                     let pass = WallPass {
                         walls,
+                        until,
                         search: &*search,
                         wall_material: &ia.wall_material,
                         laws,

@@ -114,6 +114,9 @@ impl NearWalls {
             .for_each_init(
                 || (Vec::new(), Vec::new()),
                 |(tmp, tris), (i, m)| {
+                    if !s.present(i) {
+                        return;
+                    }
                     let (c, reach) = (s.x[i], s.radius[i] + skin);
                     for (w, wall) in walls.iter().enumerate() {
                         let close = match wall {
@@ -256,6 +259,8 @@ pub struct Scratch {
 pub struct WallPass<'a, S> {
     /// Walls.
     pub walls: &'a [EngineWall],
+    /// Each wall's removal time (s): from then on it has no contacts.
+    pub until: &'a [f64],
     /// The search that gives a mesh's candidate triangles.
     pub search: &'a S,
     /// Wall materials.
@@ -289,6 +294,9 @@ impl<S: Search> WallPass<'_, S> {
         }
         for &w in near {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
+            if s.time >= self.until[w] {
+                continue;
+            }
             match wall {
                 EngineWall::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(c, r, *point, *normal) {

@@ -76,7 +76,17 @@ impl CellGrid {
     /// Sort `points` into cells of side at least `cell` (the side grows if the grid would
     /// have more than ~8 cells per point).
     pub fn build(points: &[Vec3], cell: f64) -> Self {
-        let (lo, hi) = bounds(points);
+        Self::build_where(points, cell, |_| true)
+    }
+
+    /// [`Self::build`] over the points whose `skip` is false (the others are in no cell).
+    pub fn build_masked(points: &[Vec3], skip: &[bool], cell: f64) -> Self {
+        Self::build_where(points, cell, |i| !skip[i])
+    }
+
+    fn build_where(points: &[Vec3], cell: f64, keep: impl Fn(usize) -> bool) -> Self {
+        let kept = || (0..points.len()).filter(|&i| keep(i));
+        let (lo, hi) = bounds(kept().map(|i| &points[i]));
         let g = GridIndex::fit(lo, hi, cell, 8 * points.len().max(1) + 64);
         let mut grid = CellGrid {
             grid: g,
@@ -85,17 +95,19 @@ impl CellGrid {
         };
         let ncell = g.cells();
         let mut count = vec![0u32; ncell + 1];
-        let cells: Vec<usize> = points.iter().map(|p| g.index(g.cell_of(*p))).collect();
-        for &c in &cells {
+        let cells: Vec<(u32, usize)> = kept()
+            .map(|i| (i as u32, g.index(g.cell_of(points[i]))))
+            .collect();
+        for &(_, c) in &cells {
             count[c + 1] += 1;
         }
         for c in 0..ncell {
             count[c + 1] += count[c];
         }
         let mut fill = count.clone();
-        let mut items = vec![0u32; points.len()];
-        for (i, &c) in cells.iter().enumerate() {
-            items[fill[c] as usize] = i as u32;
+        let mut items = vec![0u32; cells.len()];
+        for &(i, c) in &cells {
+            items[fill[c] as usize] = i;
             fill[c] += 1;
         }
         grid.start = count;
@@ -122,10 +134,10 @@ impl CellGrid {
     }
 }
 
-fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
+fn bounds<'a>(points: impl Iterator<Item = &'a Vec3>) -> (Vec3, Vec3) {
     let mut lo = Vec3::splat(f64::INFINITY);
     let mut hi = Vec3::splat(f64::NEG_INFINITY);
-    for p in points.iter().filter(|p| p.is_finite()) {
+    for p in points.filter(|p| p.is_finite()) {
         lo = lo.min(*p);
         hi = hi.max(*p);
     }

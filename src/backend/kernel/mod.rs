@@ -55,13 +55,21 @@ impl Search for CellSearch {
     fn grain_pairs(&mut self, s: &GrainState, skin: f64, out: &mut Vec<[u32; 2]>) {
         use rayon::prelude::*;
         let r_max = s.radius.iter().copied().fold(0.0, f64::max);
-        let grid = CellGrid::build(&s.x, 2.0 * r_max + skin);
+        // grains gone through a sink are left out of the grid (they fall on, far below)
+        let grid = if s.removed_count > 0 {
+            CellGrid::build_masked(&s.x, &s.removed, 2.0 * r_max + skin)
+        } else {
+            CellGrid::build(&s.x, 2.0 * r_max + skin)
+        };
         // per grain on the current pool; the engine sorts the pairs, so the order in
         // which the pieces arrive does not matter
         let pieces: Vec<Vec<[u32; 2]>> = (0..s.len())
             .into_par_iter()
             .with_min_len(1024)
             .fold(Vec::new, |mut v, i| {
+                if !s.present(i) {
+                    return v;
+                }
                 let (xi, ri) = (s.x[i], s.radius[i]);
                 grid.for_each_near(xi, |j| {
                     let j = j as usize;

@@ -125,7 +125,10 @@ impl RapierSearch {
         self.half_skin = 0.5 * skin;
         for (i, &h) in self.grain_colliders.iter().enumerate() {
             let co = &mut self.colliders[h];
-            co.set_translation(s.x[i]);
+            // a grain gone through a sink stays where it left (its pairs are dropped)
+            if s.present(i) {
+                co.set_translation(s.x[i]);
+            }
             if resize {
                 co.set_contact_skin(self.half_skin);
             }

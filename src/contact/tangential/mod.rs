@@ -3,7 +3,13 @@
 //! Every law keeps the tangential spring ξ in the contact state. Each step ξ is first
 //! rotated into the current tangent plane (its normal component removed and its length
 //! kept), then the step's tangential displacement is added; the trial force
-//! F_t = −(spring) − c_t v_t is then capped by [`Coulomb`].
+//! F_t = −(spring) − c_t v_t is then capped by [`Coulomb`]; |F_t| ≤ μ F_n always holds. A
+//! capped (sliding) contact keeps the spring at the cap, −k_t ξ = F_t, with no dashpot in
+//! the history (as LIGGGHTS `tangential history`, which also leaves the dashpot out of the
+//! stick/slip test: there a sticking force may exceed μ F_n by c_t |v_t|). Keeping the
+//! dashpot in the history (−k_t ξ = F_t + c_t v_t, LAMMPS' granular history styles) lets a
+//! decelerating slide stick early and falls short of the rigid-body sliding impulse
+//! μ ∫F_n dt (Chung & Ooi tests 6–8, e = 0.5: 4–19% short).
 
 mod coulomb;
 mod generalized;
@@ -95,12 +101,11 @@ impl TangentialLaw {
                 match friction.cap(trial, fn_n, k, s) {
                     None => trial,
                     Some(capped) => {
-                        // spring consistent with the capped force: −k ξ = F + c v
-                        s.xi = if kt > 0.0 {
-                            -(capped + ct * k.v_t) / kt
-                        } else {
-                            Vec3::ZERO
-                        };
+                        // while sliding the spring alone carries the capped force, −k ξ = F
+                        // (LIGGGHTS `tangential history`): the dashpot is kept out of the
+                        // history, so a decelerating slip stays at μ F_n instead of dropping
+                        // below it for c |v_t| (the LAMMPS rule −k ξ = F + c v_t does)
+                        s.xi = if kt > 0.0 { -capped / kt } else { Vec3::ZERO };
                         capped
                     }
                 }

@@ -12,6 +12,7 @@ use mixdem::run::{self, BackendKind, RunError, RunOptions};
 use mixdem::{compare, scenario};
 
 mod commands;
+mod silo;
 use commands::finish;
 
 /// Counts heap use, for the memory figures of `bench speed` (see `bench::alloc`).
@@ -145,6 +146,22 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "validation")]
         out: PathBuf,
+    },
+    /// Silo discharge: each run's steady rate (mass through the orifice per time) and the
+    /// Beverloo fits, k at C = 0.58 and C and k both free, per backend and friction.
+    Beverloo {
+        /// Run folders of silo scenarios (summary.csv and run.json).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Start of the steady window after the orifice opens (s).
+        #[arg(long, default_value_t = 0.3)]
+        after_open: f64,
+        /// Also write the table as CSV here.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Also write the plot (W against D0, k against friction) as PNG here.
+        #[arg(long)]
+        png: Option<PathBuf>,
     },
     /// Check a scenario without running it.
     Check {
@@ -441,6 +458,15 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 backend.into_iter().map(Into::into).collect()
             };
             commands::validate(quick, &backends, &out)
+        }
+        Command::Beverloo {
+            runs,
+            after_open,
+            csv,
+            png,
+        } => {
+            silo::beverloo(&runs, after_open, csv.as_deref(), png.as_deref())?;
+            Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenario: path } => match scenario::load_path(&path) {
             Ok(model) => {

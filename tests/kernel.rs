@@ -284,6 +284,7 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
             height_m: 0.02,
             bottom: false,
             orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: omega,
         },
     };

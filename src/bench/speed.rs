@@ -99,6 +99,7 @@ pub fn bed_model() -> Model {
         walls,
         control: RunControl {
             sink_below_z_m: None,
+            max_overlap_over_d: crate::run::guard::MAX_OVERLAP_OVER_D,
             duration_s: 4000.0 * BED_DT_S,
             settle_s: 4000.0 * BED_DT_S,
             dt: TimeStepChoice::Fixed { dt_s: BED_DT_S },

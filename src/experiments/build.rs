@@ -78,6 +78,7 @@ pub fn model(
         walls,
         control: RunControl {
             sink_below_z_m: None,
+            max_overlap_over_d: crate::run::guard::MAX_OVERLAP_OVER_D,
             duration_s: 1.0,
             settle_s: 0.0,
             dt: TimeStepChoice::Auto {

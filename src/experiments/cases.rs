@@ -386,6 +386,7 @@ pub fn drum_kinetic_energy(
             height_m: depth,
             bottom: false,
             orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: 4.0,
         },
     };

@@ -178,6 +178,13 @@ pub fn export_liggghts(
     notes.push(format!(
         "box = grains and walls + {margin:e} m on each side; grains that leave it are dropped (boundary f f f)"
     ));
+    if let Some(z) = model.control.sink_below_z_m {
+        lo[2] = z;
+        notes.push(format!(
+            "sink: the box's bottom is at z = {z:e} m, so grains that fall below it are dropped \
+             at the next neighbour-list build (mixdem checks every few steps)"
+        ));
+    }
 
     let n_types = model.materials.len();
     let data = out_dir.join("grains.data");
@@ -271,7 +278,24 @@ pub fn export_liggghts(
     );
     // full precision instead of LIGGGHTS's default %g (6 digits)
     let _ = writeln!(s, "dump_modify dmp format \"%d %d{}\"", " %.17g".repeat(10));
-    let _ = writeln!(s, "run {steps}");
+    // walls taken away and gates opened between runs, at the first step at or after
+    // their time (mixdem's walls act while t < the time)
+    let mut events = walls.events.clone();
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut done = 0;
+    for (t, lines) in &events {
+        let at = ((t / dt_s).ceil() as u64).min(steps);
+        if at > done {
+            let _ = writeln!(s, "run {}", at - done);
+            done = at;
+        }
+        for l in lines {
+            let _ = writeln!(s, "{l}");
+        }
+    }
+    if steps > done {
+        let _ = writeln!(s, "run {}", steps - done);
+    }
     let input = out_dir.join("in.mixdem");
     write_file(&input, &s)?;
 

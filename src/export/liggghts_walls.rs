@@ -54,6 +54,9 @@ pub(crate) struct WallExport {
     pub meshes: Vec<PathBuf>,
     /// Approximations made.
     pub notes: Vec<String>,
+    /// Lines to run between two `run` commands at a time (s): walls taken away, gates
+    /// opened.
+    pub events: Vec<(f64, Vec<String>)>,
 }
 
 /// The axis (0, 1, 2) a unit normal is aligned with, if it is.
@@ -80,6 +83,7 @@ pub(crate) fn export_walls(
     let mut mesh_ids = Vec::new();
     let mut mesh_lines = Vec::new();
     let mut mesh_moves = Vec::new();
+    let mut gates: Vec<(f64, String)> = Vec::new();
     for (i, w) in model.walls.iter().enumerate() {
         let ty = w.material as usize + 1;
         let err = |what: String, fix: &'static str| ExportError::Wall {
@@ -102,6 +106,9 @@ pub(crate) fn export_walls(
                 out.lines.push(format!(
                     "fix wall{i} all wall/gran {gran} primitive type {ty} {axis}plane {c:e}{set}"
                 ));
+                if let Some(t) = w.removed_at_s {
+                    out.events.push((t, vec![format!("unfix wall{i}")]));
+                }
                 out.notes.push(format!(
                     "wall {:?}: {axis}plane {c:e}; a LIGGGHTS primitive plane acts on both sides (mixdem's is a half-space)",
                     w.name
@@ -114,6 +121,7 @@ pub(crate) fn export_walls(
                 height_m,
                 bottom,
                 orifice_radius_m,
+                orifice_opens_at_s,
                 angular_velocity_rad_s: omega,
             } => {
                 if aligned_axis(*axis) != Some(2) || axis.z < 0.0 {
@@ -128,6 +136,32 @@ pub(crate) fn export_walls(
                 bounds.point(*base, *radius_m);
                 bounds.point(*base + Vec3::Z * *height_m, *radius_m);
                 let orifice = if *bottom { *orifice_radius_m } else { 0.0 };
+                if orifice > 0.0 && *orifice_opens_at_s > 0.0 {
+                    // LIGGGHTS takes one mesh wall/gran fix: the gate is one of its meshes,
+                    // and opening it redefines that fix without it
+                    let n = gates.len();
+                    let gate = gate_mesh(*base, *radius_m, orifice, r_min);
+                    let name = format!("{} gate", w.name);
+                    let file = write_stl(&gate, &name, &format!("gate_{n}.stl"), out_dir)?;
+                    out.meshes.push(out_dir.join(&file));
+                    mesh_lines.push(format!(
+                        "fix gate{n} all mesh/surface file {file} type {ty}"
+                    ));
+                    mesh_ids.push(format!("gate{n}"));
+                    gates.push((*orifice_opens_at_s, format!("gate{n}")));
+                    out.notes.push(format!(
+                        "wall {:?}: its orifice is shut by the disc {file} until t = {orifice_opens_at_s} s; \
+                         then the mesh wall fix is made again without it, which restarts the \
+                         tangential history of every grain–mesh contact (mixdem keeps it)",
+                        w.name
+                    ));
+                }
+                if w.removed_at_s.is_some() && (*omega != 0.0 || orifice > 0.0) {
+                    return Err(err(
+                        "a cylinder written as a mesh cannot be taken away".into(),
+                        "remove removed_at_s (an orifice can open with orifice_opens_at_s)",
+                    ));
+                }
                 if *omega != 0.0 || orifice > 0.0 {
                     let n = mesh_ids.len();
                     let bottom_from = bottom.then_some(orifice);
@@ -167,6 +201,13 @@ pub(crate) fn export_walls(
                         "fix wall{i} all wall/gran {gran} primitive type {ty} zcylinder {:e} {:e} {:e}{set}",
                         radius_m, base.x, base.y
                     ));
+                    if let Some(t) = w.removed_at_s {
+                        let mut unfix = vec![format!("unfix wall{i}")];
+                        if *bottom {
+                            unfix.push(format!("unfix wall{i}b"));
+                        }
+                        out.events.push((t, unfix));
+                    }
                     out.notes.push(format!(
                         "wall {:?}: zcylinder, infinite along z in LIGGGHTS (mixdem's is {height_m} m high)",
                         w.name
@@ -181,6 +222,12 @@ pub(crate) fn export_walls(
                 }
             }
             WallShape::Mesh { mesh, source } => {
+                if w.removed_at_s.is_some() {
+                    return Err(err(
+                        "a mesh wall cannot be taken away in the export".into(),
+                        "remove removed_at_s from the wall",
+                    ));
+                }
                 let n = mesh_ids.len();
                 for v in &mesh.vertices {
                     bounds.point(*v, 0.0);
@@ -198,14 +245,29 @@ pub(crate) fn export_walls(
             }
         }
     }
+    let mesh_fix = |ids: &[&String]| {
+        let list: Vec<&str> = ids.iter().map(|s| s.as_str()).collect();
+        format!(
+            "fix meshwalls all wall/gran {gran} mesh n_meshes {} meshes {}{set}",
+            ids.len(),
+            list.join(" ")
+        )
+    };
     if !mesh_ids.is_empty() {
         out.lines.extend(mesh_lines);
-        out.lines.push(format!(
-            "fix meshwalls all wall/gran {gran} mesh n_meshes {} meshes {}{set}",
-            mesh_ids.len(),
-            mesh_ids.join(" ")
-        ));
+        out.lines
+            .push(mesh_fix(&mesh_ids.iter().collect::<Vec<_>>()));
         out.lines.extend(mesh_moves);
+    }
+    gates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (k, (t, id)) in gates.iter().enumerate() {
+        let open: Vec<&String> = gates[..=k].iter().map(|g| &g.1).collect();
+        let rest: Vec<&String> = mesh_ids.iter().filter(|m| !open.contains(m)).collect();
+        let mut lines = vec!["unfix meshwalls".to_string(), format!("unfix {id}")];
+        if !rest.is_empty() {
+            lines.push(mesh_fix(&rest));
+        }
+        out.events.push((*t, lines));
     }
     Ok(out)
 }
@@ -217,12 +279,21 @@ fn write_mesh(
     n: usize,
     out_dir: &Path,
 ) -> Result<String, ExportError> {
-    let file = format!("mesh_{n}.stl");
-    let path = out_dir.join(&file);
+    write_stl(mesh, &wall.name, &format!("mesh_{n}.stl"), out_dir)
+}
+
+/// Write `mesh` as the ascii STL `file` (solid `name`) in `out_dir`; returns `file`.
+fn write_stl(
+    mesh: &TriMeshData,
+    name: &str,
+    file: &str,
+    out_dir: &Path,
+) -> Result<String, ExportError> {
+    let path = out_dir.join(file);
     let mut text = Vec::new();
-    write_ascii_stl(mesh, &wall.name, &mut text).map_err(|e| ExportError::io("write", &path, e))?;
+    write_ascii_stl(mesh, name, &mut text).map_err(|e| ExportError::io("write", &path, e))?;
     std::fs::write(&path, text).map_err(|e| ExportError::io("write", &path, e))?;
-    Ok(file)
+    Ok(file.to_string())
 }
 
 /// Number of segments of a polygon circumscribing a circle of radius `r` that stays within
@@ -233,6 +304,72 @@ fn segments(r: f64, tol: f64) -> usize {
         (n.ceil() as usize).clamp(24, 1024)
     } else {
         1024
+    }
+}
+
+/// Polygon rings about +z through `base` and the triangle bands between them: `n` sides,
+/// vertices at `scale` × the radius so the edge midpoints lie on the circle.
+struct Rings {
+    m: TriMeshData,
+    base: Vec3,
+    n: usize,
+    scale: f64,
+}
+
+impl Rings {
+    fn new(base: Vec3, radius: f64, r_min: f64) -> Self {
+        let n = segments(radius, 0.05 * r_min.max(1e-6));
+        Rings {
+            m: TriMeshData::default(),
+            base,
+            n,
+            scale: 1.0 / (PI / n as f64).cos(),
+        }
+    }
+
+    fn ring(&mut self, r: f64, z: f64) -> u32 {
+        let first = self.m.vertices.len() as u32;
+        for k in 0..self.n {
+            let a = 2.0 * PI * k as f64 / self.n as f64;
+            let p = Vec3::new(r * self.scale * a.cos(), r * self.scale * a.sin(), z);
+            self.m.vertices.push(self.base + p);
+        }
+        first
+    }
+
+    /// The band between two rings (or a fan from a centre vertex); seen from +z the rings
+    /// run counter-clockwise, so with `hi` above (side) or outside (bottom) this winding
+    /// faces the axis or +z.
+    fn band(&mut self, lo: Result<u32, u32>, hi: u32) {
+        let n = self.n as u32;
+        for k in 0..n {
+            let k1 = (k + 1) % n;
+            match lo {
+                Ok(lo) => {
+                    let (a, b, c, d) = (lo + k, lo + k1, hi + k1, hi + k);
+                    self.m.triangles.extend([[a, c, b], [a, d, c]]);
+                }
+                Err(centre) => self.m.triangles.push([centre, hi + k, hi + k1]),
+            }
+        }
+    }
+
+    /// A flat ring (a disc for `inner` = 0) at z = 0 from `inner` out to the ring `outer`
+    /// (already made, of radius `r_out`), rings about `edge` apart.
+    fn flat(&mut self, inner: f64, r_out: f64, outer: u32, edge: f64) {
+        let rings = (((r_out - inner) / edge).ceil() as usize).clamp(1, 4096);
+        let mut lo = if inner > 0.0 {
+            Ok(self.ring(inner, 0.0))
+        } else {
+            self.m.vertices.push(self.base);
+            Err(self.m.vertices.len() as u32 - 1)
+        };
+        for j in 1..=rings {
+            let r = inner + (r_out - inner) * j as f64 / rings as f64;
+            let hi = if j == rings { outer } else { self.ring(r, 0.0) };
+            self.band(lo, hi);
+            lo = Ok(hi);
+        }
     }
 }
 
@@ -248,59 +385,31 @@ pub(crate) fn cylinder_mesh(
     bottom: Option<f64>,
     r_min: f64,
 ) -> TriMeshData {
-    let n = segments(radius, 0.05 * r_min.max(1e-6));
-    let scale = 1.0 / (PI / n as f64).cos();
-    let edge = 2.0 * PI * radius / n as f64;
+    let mut g = Rings::new(base, radius, r_min);
+    let edge = 2.0 * PI * radius / g.n as f64;
     let layers = ((height / edge).ceil() as usize).clamp(1, 4096);
-    let mut m = TriMeshData::default();
-    let ring = |m: &mut TriMeshData, r: f64, z: f64| -> u32 {
-        let first = m.vertices.len() as u32;
-        for k in 0..n {
-            let a = 2.0 * PI * k as f64 / n as f64;
-            m.vertices
-                .push(base + Vec3::new(r * scale * a.cos(), r * scale * a.sin(), z));
-        }
-        first
-    };
-    // the band between two rings (or a fan from a centre vertex); seen from +z the rings
-    // run counter-clockwise, so with `hi` above (side) or outside (bottom) this winding
-    // faces the axis or +z
-    let band = |m: &mut TriMeshData, lo: Result<u32, u32>, hi: u32| {
-        for k in 0..n as u32 {
-            let k1 = (k + 1) % n as u32;
-            match lo {
-                Ok(lo) => {
-                    let (a, b, c, d) = (lo + k, lo + k1, hi + k1, hi + k);
-                    m.triangles.extend([[a, c, b], [a, d, c]]);
-                }
-                Err(centre) => m.triangles.push([centre, hi + k, hi + k1]),
-            }
-        }
-    };
     // side: ring 0 at the bottom up to the top; normals point inwards
-    let mut below = ring(&mut m, radius, 0.0);
+    let mut below = g.ring(radius, 0.0);
     for l in 1..=layers {
-        let above = ring(&mut m, radius, height * l as f64 / layers as f64);
-        band(&mut m, Ok(below), above);
+        let above = g.ring(radius, height * l as f64 / layers as f64);
+        g.band(Ok(below), above);
         below = above;
     }
     // bottom from the orifice (or the centre) out to the side's bottom ring (index 0)
     if let Some(orifice) = bottom {
-        let rings = (((radius - orifice) / edge).ceil() as usize).clamp(1, 4096);
-        let mut inner = if orifice > 0.0 {
-            Ok(ring(&mut m, orifice, 0.0))
-        } else {
-            m.vertices.push(base);
-            Err(m.vertices.len() as u32 - 1)
-        };
-        for j in 1..=rings {
-            let r = orifice + (radius - orifice) * j as f64 / rings as f64;
-            let outer = if j == rings { 0 } else { ring(&mut m, r, 0.0) };
-            band(&mut m, inner, outer);
-            inner = Ok(outer);
-        }
+        g.flat(orifice, radius, 0, edge);
     }
-    m
+    g.m
+}
+
+/// The gate of a [`cylinder_mesh`] with an orifice: a disc at its bottom whose rim is the
+/// annulus' inner ring (the same polygon), facing +z.
+pub(crate) fn gate_mesh(base: Vec3, radius: f64, orifice: f64, r_min: f64) -> TriMeshData {
+    let mut g = Rings::new(base, radius, r_min);
+    let edge = 2.0 * PI * radius / g.n as f64;
+    let rim = g.ring(orifice, 0.0);
+    g.flat(0.0, orifice, rim, edge);
+    g.m
 }
 
 #[cfg(test)]

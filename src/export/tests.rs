@@ -82,6 +82,7 @@ pub(super) fn box_model(n: usize, layers: usize, d: f64) -> Model {
     };
     let control = RunControl {
         sink_below_z_m: None,
+        max_overlap_over_d: crate::run::guard::MAX_OVERLAP_OVER_D,
         duration_s: 0.1,
         settle_s: 0.0,
         dt: TimeStepChoice::Auto { safety: 0.2 },
@@ -196,6 +197,7 @@ fn cylinders_and_meshes() {
                 height_m: 0.2,
                 bottom: true,
                 orifice_radius_m: 0.01,
+                orifice_opens_at_s: 0.0,
                 angular_velocity_rad_s: 0.0,
             },
         },
@@ -210,6 +212,7 @@ fn cylinders_and_meshes() {
                 height_m: 0.3,
                 bottom: true,
                 orifice_radius_m: 0.0,
+                orifice_opens_at_s: 0.0,
                 angular_velocity_rad_s: 0.0,
             },
         },
@@ -224,6 +227,7 @@ fn cylinders_and_meshes() {
                 height_m: 0.05,
                 bottom: true,
                 orifice_radius_m: 0.0,
+                orifice_opens_at_s: 0.0,
                 angular_velocity_rad_s: -2.0,
             },
         },
@@ -308,6 +312,7 @@ fn unsupported_models_are_refused_with_the_reason() {
             height_m: 0.3,
             bottom: false,
             orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: 0.0,
         },
     }];

@@ -59,6 +59,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
             height_m: 0.1,
             bottom: true,
             orifice_radius_m,
+            orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: 0.0,
         },
     };
@@ -118,6 +119,7 @@ fn liggghts_turns_a_rotating_cylinder_the_same_way() {
             height_m: 0.05,
             bottom: true,
             orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: 5.0,
         },
     }];

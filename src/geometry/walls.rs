@@ -41,6 +41,8 @@ pub struct Cylinder {
     pub bottom: bool,
     /// Orifice radius (m), 0 for closed.
     pub orifice: f64,
+    /// Time the orifice opens (s); shut (a full bottom) before.
+    pub opens_at: f64,
     /// Rotation about the axis (rad/s).
     pub omega: f64,
 }
@@ -56,6 +58,19 @@ impl Cylinder {
         }
     }
 
+    /// The cylinder as it is at time `t_s`: the orifice shut before it opens.
+    #[inline]
+    pub fn at(&self, t_s: f64) -> Cylinder {
+        if t_s < self.opens_at {
+            Cylinder {
+                orifice: 0.0,
+                ..*self
+            }
+        } else {
+            *self
+        }
+    }
+
     /// The cylinder of a model wall shape, if it is one.
     pub fn from_shape(shape: &crate::model::WallShape) -> Option<Self> {
         match *shape {
@@ -66,6 +81,7 @@ impl Cylinder {
                 height_m,
                 bottom,
                 orifice_radius_m,
+                orifice_opens_at_s,
                 angular_velocity_rad_s,
             } => Some(Cylinder {
                 base,
@@ -74,6 +90,7 @@ impl Cylinder {
                 height: height_m,
                 bottom,
                 orifice: orifice_radius_m,
+                opens_at: orifice_opens_at_s,
                 omega: angular_velocity_rad_s,
             }),
             _ => None,
@@ -144,6 +161,7 @@ mod tests {
             height: 0.5,
             bottom: true,
             orifice: 0.05,
+            opens_at: 0.0,
             omega: 0.0,
         }
     }

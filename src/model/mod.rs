@@ -83,6 +83,8 @@ pub struct RunControl {
     pub seed: u64,
     /// Grains below this z (m) leave the scene at each output (None: no sink).
     pub sink_below_z_m: Option<f64>,
+    /// The stability guard's overlap limit, over the smaller diameter of a pair.
+    pub max_overlap_over_d: f64,
 }
 
 /// A complete validated run description.

@@ -31,6 +31,9 @@ pub enum WallShape {
         bottom: bool,
         /// Orifice radius in the bottom (m), 0 for a closed bottom.
         orifice_radius_m: f64,
+        /// Until this time (s) the orifice is shut (the bottom is a full disc): a silo
+        /// filled with its gate closed. 0: open from the start.
+        orifice_opens_at_s: f64,
         /// Rotation about its own axis (rad/s), right-handed about `axis`.
         angular_velocity_rad_s: f64,
     },

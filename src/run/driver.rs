@@ -142,6 +142,9 @@ pub fn resume(
     go(model, &opts, Some(ck))
 }
 
+/// Steps between two sink checks (see `RunControl::sink_below_z_m`).
+const SINK_EVERY_STEPS: u64 = 10;
+
 fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<RunReport, RunError> {
     let laws = PairTable::new(model);
     let dt = timestep::choose(model, &laws, opts.allow_unstable)?;
@@ -232,6 +235,9 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             }
         }
     };
+    // grains below a sink leave every SINK_EVERY_STEPS steps: a stream falling on from an
+    // orifice would otherwise set the pace of the neighbour-list rebuilds
+    let sink_every = model.control.sink_below_z_m.map(|_| SINK_EVERY_STEPS);
     if !resumed {
         sink(&mut sim.state);
         output(&sim, &mut at, &mut writer)?;
@@ -252,20 +258,27 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     };
     // the whole loop on the backend's threads: no thread hand-off per step; the steps
     // between two outputs go in one call, which stops at the first step the guard flags
-    let flagged = |st: &StepStats| st.max_overlap_over_d > guard::MAX_OVERLAP_OVER_D;
+    let max_overlap = model.control.max_overlap_over_d;
+    let flagged = |st: &StepStats| st.max_overlap_over_d > max_overlap;
     // no wall moves yet, so nothing does work on the grains but gravity
     let no_work = Some((&watch, model.gravity));
     sim.in_pool(|sim| -> Result<(), OutputError> {
         let mut n = sim.state.step;
         let next = |n: u64, k: u64| (n / k + 1) * k;
         while n < steps {
-            let until = ck_every.map_or(next(n, every), |c| next(n, every).min(next(n, c)));
+            let mut until = ck_every.map_or(next(n, every), |c| next(n, every).min(next(n, c)));
+            if let Some(k) = sink_every {
+                until = until.min(next(n, k));
+            }
             n += sim.advance(until.min(steps) - n, Some(&flagged));
+            if sink_every.is_some_and(|k| n % k == 0) {
+                sink(&mut sim.state);
+            }
             if let Some(bad) = guard::check(
                 &sim.state,
                 &sim.stats(),
-                dt.dt_s,
-                dt.limits.stability_s,
+                (dt.dt_s, dt.limits.stability_s),
+                max_overlap,
                 no_work,
             ) {
                 instability = Some(bad);
@@ -353,9 +366,14 @@ fn summary_row(sim: &Simulation, model: &Model) -> SummaryRow {
         } else {
             2.0 * st.grain_contacts as f64 / (s.len() - s.removed_count) as f64
         },
-        max_speed_m_s: s.present_grains().map(|i| s.v[i].length()).fold(0.0, f64::max),
+        max_speed_m_s: s
+            .present_grains()
+            .map(|i| s.v[i].length())
+            .fold(0.0, f64::max),
         removed: s.removed_count,
-        removed_kg: (0..s.len()).filter(|&i| s.removed[i]).map(|i| s.mass[i]).sum(),
+        removed_kg: (0..s.len())
+            .filter(|&i| s.removed[i])
+            .fold(0.0, |m, i| m + s.mass[i]),
     }
 }
 

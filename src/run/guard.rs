@@ -6,9 +6,10 @@ use crate::dynamics::interact::WALL;
 use crate::dynamics::{GrainState, StepStats};
 use crate::math::Vec3;
 
-/// Largest overlap, as a fraction of the smaller diameter of the pair, accepted before the
-/// run is declared unstable. Physical DEM overlaps are ≲ 1% of a diameter; 10% means the
-/// contacts are far too soft or dt far too large, and results are no longer meaningful.
+/// Default largest overlap, as a fraction of the smaller diameter of the pair, accepted
+/// before the run is declared unstable (`run.max_overlap_over_d` sets another). Physical
+/// DEM overlaps are ≲ 1% of a diameter; 10% means the contacts are far too soft or dt far
+/// too large, and results are no longer meaningful.
 pub const MAX_OVERLAP_OVER_D: f64 = 0.1;
 
 /// Why a run was stopped.
@@ -94,13 +95,13 @@ fn energy(s: &GrainState, gravity: Vec3) -> f64 {
     s.ke_trans() + s.ke_rot() + s.pe_grav(gravity)
 }
 
-/// Check the state after a step; `energy`: the run's watch and gravity, where nothing does
-/// work on the grains.
+/// Check the state after a step against the overlap limit `max_overlap` (over d);
+/// `energy`: the run's watch and gravity, where nothing does work on the grains.
 pub fn check(
     s: &GrainState,
     stats: &StepStats,
-    dt: f64,
-    stability_s: f64,
+    (dt, stability_s): (f64, f64),
+    max_overlap: f64,
     energy: Option<(&EnergyWatch, Vec3)>,
 ) -> Option<Instability> {
     let bad: Vec<usize> = (0..s.len())
@@ -119,7 +120,7 @@ pub fn check(
             grains: bad,
         });
     }
-    if stats.max_overlap_over_d > MAX_OVERLAP_OVER_D {
+    if stats.max_overlap_over_d > max_overlap {
         // within the step limit the overlap is the law's own answer to the loads
         let why = if dt <= SOFT_BELOW * stability_s {
             format!(
@@ -141,7 +142,7 @@ pub fn check(
             cause: format!(
                 "overlap of {between} reached {:.1}% of a grain diameter (limit {:.0}%); {why}",
                 100.0 * stats.max_overlap_over_d,
-                100.0 * MAX_OVERLAP_OVER_D
+                100.0 * max_overlap
             ),
             step: s.step,
             time_s: s.time,
@@ -171,7 +172,15 @@ mod tests {
     fn energy_that_grows_without_work_stops_the_run_and_falling_does_not() {
         let (mut s, g) = state();
         let watch = EnergyWatch::new(&s, g);
-        let ok = |s: &GrainState| check(s, &StepStats::default(), 1e-5, 2e-5, Some((&watch, g)));
+        let ok = |s: &GrainState| {
+            check(
+                s,
+                &StepStats::default(),
+                (1e-5, 2e-5),
+                MAX_OVERLAP_OVER_D,
+                Some((&watch, g)),
+            )
+        };
         // every grain falls 5 cm: potential energy turned into kinetic, E unchanged
         for i in 0..s.len() {
             s.x[i].z -= 0.05;
@@ -189,7 +198,16 @@ mod tests {
         assert!(bad.cause.contains("stability limit"), "{}", bad.cause);
         assert_eq!(bad.grains[0], 7);
         // without a watch (work done on the grains) it is not checked
-        assert_eq!(check(&s, &StepStats::default(), 1e-5, 2e-5, None), None);
+        assert_eq!(
+            check(
+                &s,
+                &StepStats::default(),
+                (1e-5, 2e-5),
+                MAX_OVERLAP_OVER_D,
+                None
+            ),
+            None
+        );
     }
 
     #[test]
@@ -208,10 +226,18 @@ mod tests {
             "the merge must not depend on the order"
         );
         assert_eq!(ab.deepest, Some([3, 9]), "equal overlaps: the smaller pair");
-        let bad = check(&s, &ab, 1e-5, 2e-5, None).expect("20% of d is past the limit");
+        let bad = check(&s, &ab, (1e-5, 2e-5), MAX_OVERLAP_OVER_D, None)
+            .expect("20% of d is past the limit");
         assert!(bad.cause.contains("grains 3 and 9"), "{}", bad.cause);
         assert_eq!(bad.grains, vec![3, 9]);
-        let wall = check(&s, &part(0.3, [7, WALL]), 1e-5, 2e-5, None).unwrap();
+        let wall = check(
+            &s,
+            &part(0.3, [7, WALL]),
+            (1e-5, 2e-5),
+            MAX_OVERLAP_OVER_D,
+            None,
+        )
+        .unwrap();
         assert!(wall.cause.contains("grain 7 and a wall"), "{}", wall.cause);
     }
 }

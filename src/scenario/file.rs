@@ -196,6 +196,12 @@ pub struct RunSpec {
     /// none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sink_below_z_m: Option<f64>,
+    /// The stability guard stops the run when an overlap passes this fraction of the
+    /// smaller diameter of its pair, in (0, 0.5]. Default 0.1: far past the ≲ 1% of sound
+    /// DEM contacts. Deliberately soft grains (E ~ 1e6 Pa, as in the silo of the validation
+    /// cases) reach 10–20% in the impacts of a poured fill.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_overlap_over_d: Option<f64>,
 }
 
 fn default_seed() -> u64 {

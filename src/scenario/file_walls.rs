@@ -77,6 +77,10 @@ pub struct CylinderWallSpec {
     /// Default 0 (closed). Needs `bottom`.
     #[serde(default)]
     pub orifice_radius_m: f64,
+    /// Keep the orifice shut (the bottom a full disc) until this time (s): the silo is
+    /// filled and settles with its gate closed, then opens. Default 0 (open from the start).
+    #[serde(default)]
+    pub orifice_opens_at_s: f64,
     /// Rotation of the cylinder about its own axis (rad/s, right-handed about `axis`): a
     /// rotating drum. The shape does not change; grains feel the wall's velocity. Default 0.
     #[serde(default)]

@@ -71,6 +71,17 @@ pub(crate) fn run_control(
             }
             z => z,
         },
+        max_overlap_over_d: match run.max_overlap_over_d {
+            None => crate::run::guard::MAX_OVERLAP_OVER_D,
+            Some(f) if f > 0.0 && f <= 0.5 => f,
+            Some(f) => {
+                return Err(cx.invalid(
+                    "run.max_overlap_over_d",
+                    format!("= {} is out of range (0, 0.5]", num(f)),
+                    "leave it out (default 0.1), or give a fraction such as 0.2",
+                ));
+            }
+        },
     })
 }
 

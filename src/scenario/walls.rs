@@ -153,6 +153,16 @@ fn cylinder(cx: &Ctx, field: &str, c: &CylinderWallSpec) -> Result<WallShape> {
             "set \"bottom\": true, or remove orifice_radius_m",
         ));
     }
+    let opens_field = format!("{field}.orifice_opens_at_s");
+    let orifice_opens_at_s =
+        cx.non_negative(&opens_field, c.orifice_opens_at_s, "the opening time")?;
+    if orifice_opens_at_s > 0.0 && orifice_radius_m == 0.0 {
+        return Err(cx.invalid(
+            opens_field,
+            "has no orifice to open",
+            "give orifice_radius_m, or remove orifice_opens_at_s",
+        ));
+    }
     Ok(WallShape::Cylinder {
         base: Vec3::from_array(c.base_m),
         axis,
@@ -160,6 +170,7 @@ fn cylinder(cx: &Ctx, field: &str, c: &CylinderWallSpec) -> Result<WallShape> {
         height_m,
         bottom: c.bottom,
         orifice_radius_m,
+        orifice_opens_at_s,
         angular_velocity_rad_s: c.angular_velocity_rad_s,
     })
 }

@@ -124,8 +124,9 @@ impl NearWalls {
                                 (c - *point).dot(*normal) < reach
                             }
                             EngineWall::Cylinder(cyl) => {
+                                // shut, the bottom reaches every grain the open one does
                                 tmp.clear();
-                                cyl.contacts(c, reach, tmp);
+                                cyl.at(s.time).contacts(c, reach, tmp);
                                 !tmp.is_empty()
                             }
                             EngineWall::Mesh { mesh, .. } => {
@@ -305,7 +306,7 @@ impl<S: Search> WallPass<'_, S> {
                 }
                 EngineWall::Cylinder(cyl) => {
                     scr.analytic.clear();
-                    cyl.contacts(c, r, &mut scr.analytic);
+                    cyl.at(s.time).contacts(c, r, &mut scr.analytic);
                     for pc in &scr.analytic {
                         let v = cyl.velocity_at(c + (r - pc.overlap) * pc.normal);
                         self.one(s, i, w, pc, v, &[], slots, &mut acc, &mut stats);

@@ -377,3 +377,73 @@ fn unsupported_models_are_refused_with_the_reason() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A silo filled with its orifice shut: the gate is a mesh of the one mesh wall fix until
+/// the opening, when that fix is made again without it; a plane taken away is unfixed at
+/// its time; a sink puts the box's bottom at its height.
+#[test]
+fn gates_removed_walls_and_the_sink() {
+    let mut m = box_model(2, 1, 0.01);
+    m.walls = vec![
+        Wall {
+            removed_at_s: None,
+            name: "silo".into(),
+            material: 1,
+            shape: WallShape::Cylinder {
+                base: Vec3::new(0.012, 0.012, 0.0),
+                axis: Vec3::Z,
+                radius_m: 0.05,
+                height_m: 0.2,
+                bottom: true,
+                orifice_radius_m: 0.01,
+                orifice_opens_at_s: 2.5e-4,
+                angular_velocity_rad_s: 0.0,
+            },
+        },
+        plane("lid", Vec3::new(0.0, 0.0, 0.15), -Vec3::Z, 1),
+    ];
+    m.walls[1].removed_at_s = Some(5e-4);
+    m.control.sink_below_z_m = Some(-0.03);
+    let dir = scratch("gate");
+    let r = export_liggghts(&m, 1e-5, 100, 10, &dir).unwrap();
+    assert!(dir.join("gate_0.stl").is_file() && dir.join("mesh_1.stl").is_file());
+    let input = read(&r.input);
+    let set = " limitForce on";
+    let body: Vec<&str> = input.lines().filter(|l| !l.starts_with('#')).collect();
+    let at = |l: &str| {
+        body.iter()
+            .position(|b| *b == l)
+            .unwrap_or_else(|| panic!("no line {l:?} in\n{input}"))
+    };
+    let fix2 = format!(
+        "fix meshwalls all wall/gran model hertz tangential history mesh n_meshes 2 meshes gate0 mesh1{set}"
+    );
+    let fix1 = format!(
+        "fix meshwalls all wall/gran model hertz tangential history mesh n_meshes 1 meshes mesh1{set}"
+    );
+    // 25 steps shut, the gate goes, 25 more, the lid goes, the remaining 50
+    let order = [
+        at(&fix2),
+        at("run 25"),
+        at("unfix meshwalls"),
+        at("unfix gate0"),
+        at(&fix1),
+        at("unfix wall1"),
+        at("run 50"),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{input}");
+    assert_eq!(body.iter().filter(|l| l.starts_with("run ")).count(), 3);
+    assert_eq!(r.box_lo[2], -0.03);
+    // the gate's rim is the annulus' inner ring: same polygon, same radius (to the f32
+    // digits of the STL text: the max and min over a ring differ by their rounding)
+    let gate = crate::geometry::mesh_io::load_mesh(&dir.join("gate_0.stl")).unwrap();
+    let rim = |v: &Vec3| ((v.x - 0.012).powi(2) + (v.y - 0.012).powi(2)).sqrt();
+    let r_gate = gate.vertices.iter().map(rim).fold(0.0, f64::max);
+    let mesh = crate::geometry::mesh_io::load_mesh(&dir.join("mesh_1.stl")).unwrap();
+    let r_inner = mesh.vertices.iter().map(rim).fold(f64::INFINITY, f64::min);
+    assert!(
+        (r_gate - r_inner).abs() < 1e-6 * r_gate && r_gate >= 0.01,
+        "{r_gate} {r_inner}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,8 +5,9 @@
 #                               and LIGGGHTS 3.8 (`mixdem export liggghts`) side by side
 #   compare/silo/run.sh paper   the source paper's (μ_d, μ_s) pairs, kernel
 #   compare/silo/run.sh table   only the table and plot, from the runs already made
-# Each case: the three orifices D0 = 0.10, 0.12, 0.14 m. One run takes 2–3 min on one core;
-# JOBS (default 2) run at once. Run from the repository root after `cargo build --release`.
+# Each case: the three orifices D0 = 0.10, 0.12, 0.14 m (ORIFICES, radii in m, sets others).
+# One run takes 2–5 min on one core (Rapier: up to 9); JOBS (default 2) run at once. Run from the repository
+# root after `cargo build --release`.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bin=${MIXDEM:-./target/release/mixdem}
@@ -20,7 +21,7 @@ case_file() { # name mu_s mu_d orifice_radius
 
 one() { # backend name
   local b=$1 n=$2 sc="$dir/cases/$2.json" out="$dir/runs/$2.$1"
-  if [ -f "$out/summary.csv" ] && [ -f "$out/run.json" ]; then return; fi
+  if grep -qs '"status": "completed"\|"backend": "liggghts"' "$out/run.json"; then return; fi
   if [ "$b" = liggghts ]; then
     local tmp; tmp=$(mktemp -d)
     "$bin" export liggghts "$sc" --out "$tmp" > /dev/null
@@ -42,16 +43,18 @@ list=()
 what=${1:-peer}
 if [ "$what" = peer ]; then
   for mu in 0.05 0.1 0.5; do
-    for r0 in 0.05 0.06 0.07; do
+    for r0 in ${ORIFICES:-0.05 0.06 0.07}; do
       n="peer_mu${mu}_D$(printf '%.2f' "$(echo "2*$r0" | bc -l)")"
       case_file "$n" "$mu" "$mu" "$r0"
-      for b in kernel liggghts rapier; do list+=("$b $n"); done
+      for b in kernel liggghts; do list+=("$b $n"); done
+      # the Rapier backend takes 2–3× the kernel's time here (RAPIER_MU: the μ it runs)
+      if [[ " ${RAPIER_MU:-0.05 0.1 0.5} " == *" $mu "* ]]; then list+=("rapier $n"); fi
     done
   done
 elif [ "$what" = paper ]; then
   for pair in 0.05,0.2 0.04,0.4 0.05,0.5 0.08,0.4 0.1,0.4 0.05,0.8 0.05,1.0 0.1,1.0 0.15,1.5; do
     mu_d=${pair%,*}; mu_s=${pair#*,}
-    for r0 in 0.05 0.06 0.07; do
+    for r0 in ${ORIFICES:-0.05 0.06 0.07}; do
       n="paper_d${mu_d}_s${mu_s}_D$(printf '%.2f' "$(echo "2*$r0" | bc -l)")"
       case_file "$n" "$mu_s" "$mu_d" "$r0"
       list+=("kernel $n")

@@ -344,15 +344,11 @@ pub fn bed_base_pressure(t_s: f64, safety: f64, backend: BackendKind, skin_m: Op
     force / (side * side)
 }
 
-/// Mean kinetic energy (J) over the second half of a `t_s` run of a rotating drum:
-/// radius 60 mm, depth 30 mm, axis along y, 4 rad/s (Froude number ω²R/g = 0.1,
-/// cascading), 240 grains of 6 mm loaded as a lattice in its lower half.
-pub fn drum_kinetic_energy(
-    t_s: f64,
-    safety: f64,
-    backend: BackendKind,
-    skin_m: Option<f64>,
-) -> f64 {
+/// A rotating drum: radius 60 mm, depth 30 mm between two planes, axis along y through
+/// the origin, turning at `omega` rad/s; `count` glass grains of 6 mm (E = 5 MPa, e = 0.5,
+/// μ_s = 0.5, μ_d = 0.4) loaded as a lattice from the bottom up; steel walls with friction
+/// `wall_mu` (μ_s, μ_d) (a pair takes the mean of its two materials').
+pub fn drum_model(omega: f64, count: usize, wall_mu: (f64, f64)) -> Model {
     let (radius, depth, d) = (0.06, 0.03, 0.006);
     let mut g = GrainSet::default();
     let sp = 1.1 * d;
@@ -368,7 +364,7 @@ pub fn drum_kinetic_energy(
                 if (p.x * p.x + p.z * p.z).sqrt() < radius - d {
                     g.push(0.5 * d, 0, 0, p, Vec3::ZERO);
                     k += 1;
-                    if k == 240 {
+                    if k == count {
                         break 'fill;
                     }
                 }
@@ -387,7 +383,7 @@ pub fn drum_kinetic_energy(
             bottom: false,
             orifice_radius_m: 0.0,
             orifice_opens_at_s: 0.0,
-            angular_velocity_rad_s: 4.0,
+            angular_velocity_rad_s: omega,
         },
     };
     let walls = vec![
@@ -397,7 +393,7 @@ pub fn drum_kinetic_energy(
     ];
     let mats = vec![
         material("glass", 5e6, 0.3, 2500.0, 0.5, 0.5, 0.4),
-        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, wall_mu.0, wall_mu.1),
     ];
     let l = laws(
         NormalLawKind::HertzMindlin,
@@ -405,7 +401,19 @@ pub fn drum_kinetic_energy(
         true,
     );
     let mut m = model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81));
-    m.control.expected_speed_m_s = 4.0 * radius + (2.0 * 9.81 * 2.0 * radius).sqrt();
+    m.control.expected_speed_m_s = omega.abs() * radius + (2.0 * 9.81 * 2.0 * radius).sqrt();
+    m
+}
+
+/// Mean kinetic energy (J) over the second half of a `t_s` run of [`drum_model`] with
+/// 240 grains at 4 rad/s (Froude number ω²R/g = 0.1, cascading).
+pub fn drum_kinetic_energy(
+    t_s: f64,
+    safety: f64,
+    backend: BackendKind,
+    skin_m: Option<f64>,
+) -> f64 {
+    let m = drum_model(4.0, 240, (0.5, 0.4));
     let mut s = sim(&m, backend, auto_dt(&m, safety), None, skin_m);
     let (mut sum, mut n) = (0.0, 0usize);
     while s.state.time < t_s {

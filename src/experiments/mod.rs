@@ -6,5 +6,6 @@ pub mod accuracy;
 pub mod build;
 pub mod cases;
 pub mod chung_ooi;
+pub mod drum;
 pub mod gas;
 pub mod validate;

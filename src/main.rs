@@ -147,8 +147,7 @@ enum Command {
         #[arg(long, default_value = "validation")]
         out: PathBuf,
     },
-    /// Silo discharge: each run's steady rate (mass through the orifice per time) and the
-    /// Beverloo fits, k at C = 0.58 and C and k both free, per backend and friction.
+    /// Silo runs: steady discharge rates and Beverloo fits (k at C = 0.58; C and k free).
     Beverloo {
         /// Run folders of silo scenarios (summary.csv and run.json).
         #[arg(required = true)]
@@ -156,6 +155,9 @@ enum Command {
         /// Start of the steady window after the orifice opens (s).
         #[arg(long, default_value_t = 0.3)]
         after_open: f64,
+        /// End of the steady window (s of simulated time; default: the run's end).
+        #[arg(long, default_value_t = f64::INFINITY)]
+        until: f64,
         /// Also write the table as CSV here.
         #[arg(long)]
         csv: Option<PathBuf>,
@@ -462,10 +464,11 @@ fn real_main() -> anyhow::Result<ExitCode> {
         Command::Beverloo {
             runs,
             after_open,
+            until,
             csv,
             png,
         } => {
-            silo::beverloo(&runs, after_open, csv.as_deref(), png.as_deref())?;
+            silo::beverloo(&runs, (after_open, until), csv.as_deref(), png.as_deref())?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenario: path } => match scenario::load_path(&path) {

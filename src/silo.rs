@@ -62,7 +62,7 @@ fn discharge_curve(path: &Path) -> anyhow::Result<Vec<(f64, f64)>> {
     Ok(out)
 }
 
-fn read_run(dir: &Path, after_open_s: f64) -> anyhow::Result<Run> {
+fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> {
     let meta_path = dir.join("run.json");
     let meta: serde_json::Value = serde_json::from_slice(
         &std::fs::read(&meta_path).with_context(|| format!("reading {}", meta_path.display()))?,
@@ -85,9 +85,9 @@ fn read_run(dir: &Path, after_open_s: f64) -> anyhow::Result<Run> {
     let mat = &model.materials[g.material[0] as usize];
     let curve = discharge_curve(&dir.join("summary.csv"))?;
     let from = opens_s + after_open_s;
-    let rate = beverloo::steady_rate(&curve, from, f64::INFINITY).with_context(|| {
+    let rate = beverloo::steady_rate(&curve, from, until_s).with_context(|| {
         format!(
-            "{}: too few outputs after t = {from} s (the orifice opens at {opens_s} s) for a steady rate",
+            "{}: too few outputs between t = {from} s (the orifice opens at {opens_s} s) and {until_s} s for a steady rate",
             dir.display()
         )
     })?;
@@ -187,17 +187,17 @@ fn write_png(
         .with_context(|| format!("writing {}", path.display()))
 }
 
-/// Print the table (and write `csv` and `png` if given); `after_open_s`: the start of the
-/// steady window after the orifice opens.
+/// Print the table (and write `csv` and `png` if given); the steady window runs from
+/// `after_open_s` after the orifice opens to `until_s` (or the run's end).
 pub fn beverloo(
     dirs: &[PathBuf],
-    after_open_s: f64,
+    (after_open_s, until_s): (f64, f64),
     csv_out: Option<&Path>,
     png_out: Option<&Path>,
 ) -> anyhow::Result<()> {
     let runs: Vec<Run> = dirs
         .iter()
-        .map(|d| read_run(d, after_open_s))
+        .map(|d| read_run(d, after_open_s, until_s))
         .collect::<anyhow::Result<_>>()?;
     // one fit per backend and friction setting, over its orifices
     let mut groups: BTreeMap<(String, String, String), Vec<usize>> = BTreeMap::new();

@@ -16,6 +16,7 @@ use mixdem::model::{Model, WallShape};
 /// One run's case and rate.
 struct Run {
     dir: PathBuf,
+    /// The backend, with `+grain_speed` when friction is selected by grain speed.
     backend: String,
     mu_s: f64,
     mu_d: f64,
@@ -91,9 +92,13 @@ fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> 
             dir.display()
         )
     })?;
+    let select = match model.laws.friction {
+        mixdem::model::FrictionMode::GrainSpeed { .. } => "+grain_speed",
+        mixdem::model::FrictionMode::SlipSpeed { .. } => "",
+    };
     Ok(Run {
         dir: dir.to_path_buf(),
-        backend: meta["backend"].as_str().unwrap_or("?").to_lowercase(),
+        backend: meta["backend"].as_str().unwrap_or("?").to_lowercase() + select,
         mu_s: mat.mu_static,
         mu_d: mat.mu_dynamic,
         d0_m,

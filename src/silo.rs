@@ -111,7 +111,7 @@ fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> 
 /// The paper's reported k range at C = 0.58 (seed-scenes.md, validation.md §7).
 const PAPER_K: (f64, f64) = (1.40, 1.54);
 
-/// The plot: W against D0 per backend and friction; k at C = 0.58 against μ_s per backend,
+/// The plot: W against D0 per backend and friction; k at C = 0.58 against μ_d per backend,
 /// with the paper's range.
 fn write_png(
     runs: &[Run],
@@ -122,18 +122,14 @@ fn write_png(
     use mixdem::output::plot::{Figure, Panel, Series};
     let rates = groups
         .iter()
-        .map(|((b, mu_d, mu_s), idx)| {
+        .map(|((b, _, _), idx)| {
             let mut points: Vec<(f64, f64)> = idx
                 .iter()
                 .map(|&i| (runs[i].d0_m, runs[i].rate.w_kg_s))
                 .collect();
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             Series {
-                label: format!(
-                    "{b} {}/{}",
-                    mu_d.trim_end_matches('0'),
-                    mu_s.trim_end_matches('0')
-                ),
+                label: format!("{b} {}/{}", runs[idx[0]].mu_d, runs[idx[0]].mu_s),
                 points,
             }
         })
@@ -146,8 +142,9 @@ fn write_png(
             let mut points: Vec<(f64, f64)> = groups
                 .iter()
                 .filter(|(k, _)| &k.0 == *b)
-                .map(|(_, idx)| (runs[idx[0]].mu_s, k_fit[idx[0]]))
+                .map(|(_, idx)| (runs[idx[0]].mu_d, k_fit[idx[0]]))
                 .collect();
+            // the groups come sorted by (μ_d, μ_s): at one μ_d the line rises with μ_s
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             Series {
                 label: format!("{b}: k at C = {C_PAPER}"),
@@ -155,7 +152,7 @@ fn write_png(
             }
         })
         .collect();
-    let mu: Vec<f64> = runs.iter().map(|r| r.mu_s).collect();
+    let mu: Vec<f64> = runs.iter().map(|r| r.mu_d).collect();
     let (lo, hi) = mu
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &m| {
@@ -178,8 +175,8 @@ fn write_png(
                 ..Default::default()
             },
             Panel {
-                title: "Beverloo k over the orifices".into(),
-                x_label: "mu_s".into(),
+                title: "Beverloo k over the orifices (vertical runs: mu_s at one mu_d)".into(),
+                x_label: "mu_d".into(),
                 y_label: "k".into(),
                 series: ks,
                 ..Default::default()

@@ -99,6 +99,7 @@ fn sim_on(floor: Option<Arc<TriMeshData>>, x: Vec3, v: Vec3, w: Vec3, gravity: V
         None => plane(Vec3::ZERO, Vec3::Z, 1),
         Some(mesh) => Wall {
             removed_at_s: None,
+            motion: None,
             name: "mesh".into(),
             material: 1,
             shape: WallShape::Mesh {

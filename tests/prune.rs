@@ -155,6 +155,7 @@ fn mesh_wall() -> Wall {
     use mixdem::geometry::mesh::TriMeshData;
     Wall {
         removed_at_s: None,
+        motion: None,
         name: "mesh".into(),
         material: 1,
         shape: WallShape::Mesh {

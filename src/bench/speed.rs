@@ -71,6 +71,7 @@ pub fn bed_model() -> Model {
     };
     let plane = |name: &str, point: Vec3, normal: Vec3| Wall {
         removed_at_s: None,
+        motion: None,
         name: name.into(),
         material: 0,
         shape: WallShape::Plane { point, normal },
@@ -167,6 +168,7 @@ pub fn blade_model() -> Model {
         .collect();
     m.walls.push(Wall {
         removed_at_s: None,
+        motion: None,
         name: "blade".into(),
         material: 0,
         shape: WallShape::Mesh {

@@ -53,6 +53,8 @@ impl VelocityVerlet {
     /// Steps 1–2: half kick and drift; prepares the predicted velocities. Per grain, so it
     /// runs on the current rayon pool with the same result for any number of threads.
     pub fn kick_drift(&self, s: &mut GrainState) {
+        // the forces that follow are those of the drifted positions, at the step's end
+        s.time = (s.step + 1) as f64 * self.dt;
         let piece = piece(s.len());
         s.x.par_iter_mut()
             .zip(s.v.par_iter_mut())

@@ -96,6 +96,7 @@ pub fn model(
 pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
         removed_at_s: None,
+        motion: None,
         name: "plane".into(),
         material,
         shape: WallShape::Plane { point, normal },

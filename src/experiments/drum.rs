@@ -8,7 +8,9 @@
 //! - the distance of the bed's centre of mass from the axis over R (a bed at the bottom:
 //!   ~0.7; a ring: ~0);
 //! - the grains' mean angular velocity about the axis over ω (a ring turning with the drum:
-//!   1).
+//!   1);
+//! - the fraction of grains touching nothing, in flight (rolling: a few bouncing on the
+//!   surface; cataracting: a curtain thrown from the bed; centrifuging: few).
 
 use crate::math::Vec3;
 use crate::run::BackendKind;
@@ -36,6 +38,8 @@ pub struct Bed {
     pub com_offset_over_r: f64,
     /// Mean angular velocity of the grains about the axis, over ω.
     pub co_rotation: f64,
+    /// Fraction of the grains touching nothing (no contact force): grains in flight.
+    pub airborne: f64,
 }
 
 /// The drum of [`drum_model`] at Froude number `fr` for `t_s` (dt at `safety` of the
@@ -45,7 +49,7 @@ pub fn drum_at_froude(fr: f64, t_s: f64, safety: f64, backend: BackendKind) -> B
     let omega = (fr * g / RADIUS_M).sqrt();
     let m = drum_model(omega, GRAINS, WALL_MU);
     let mut s = sim(&m, backend, auto_dt(&m, safety), None, None);
-    let (mut acc, mut n) = ([0.0; 3], 0usize);
+    let (mut acc, mut n) = ([0.0; 4], 0usize);
     let mut next = 0.5 * t_s;
     while s.state.time < t_s {
         s.step();
@@ -78,6 +82,7 @@ pub fn drum_at_froude(fr: f64, t_s: f64, safety: f64, backend: BackendKind) -> B
             acc[0] += above;
             acc[1] += (com.x * com.x + com.z * com.z).sqrt() / RADIUS_M;
             acc[2] += spin / omega;
+            acc[3] += st.f.iter().filter(|f| **f == Vec3::ZERO).count() as f64 / k;
             n += 1;
         }
     }
@@ -86,5 +91,6 @@ pub fn drum_at_froude(fr: f64, t_s: f64, safety: f64, backend: BackendKind) -> B
         above_axis: acc[0] / n,
         com_offset_over_r: acc[1] / n,
         co_rotation: acc[2] / n,
+        airborne: acc[3] / n,
     }
 }

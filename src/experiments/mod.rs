@@ -8,4 +8,5 @@ pub mod cases;
 pub mod chung_ooi;
 pub mod drum;
 pub mod gas;
+pub mod repose;
 pub mod validate;

@@ -25,8 +25,20 @@
 //! - energy: the elastic gas of `gas.rs`, kinetic energy between collisions within 1e-3 of
 //!   its start over 1e5 steps (validation.md §6).
 //!
-//! Not yet cases here: the angle of repose, drum regimes against the Froude number and silo
-//! discharge.
+//! - the angle of repose (full suite only; `repose.rs`): a heap poured from a funnel onto a
+//!   plate, at rest; its angle rises by at least 3° when μ_s goes from 0.5 to 1.0 and when
+//!   μ_r goes from 0.1 to 0.3 (measured: +6–8° and +11°; the angle of one heap scatters by
+//!   about ±0.8° between fills, so 3° is four times that);
+//! - drum regimes against the Froude number (full suite only; `drum.rs`): at Fr = 1e-3 the
+//!   bed rolls (under 5% of the grains in flight, the bed at the bottom), at 0.3 it
+//!   cataracts (over 15% in flight, thrown from a bed still at the bottom), at 3 it
+//!   centrifuges (a ring: its centre of mass within 0.1 R of the axis, turning with the
+//!   wall at over 0.9 ω). The bounds are the regimes' definitions, placed between the
+//!   measured values (in flight: 2.4% at 1e-3, 4.2% at 1e-2, 16% at 0.1, 27% at 0.3, 37% at
+//!   0.6, 6.6% at 3).
+//!
+//! Silo discharge is checked by its own sweep (`compare/silo/run.sh`, `mixdem beverloo`):
+//! one run of it takes minutes.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -118,6 +130,10 @@ pub fn suite(
         chung_ooi_5_8(quick, b, &mut add);
         incline(b, &mut add);
         energy(quick, b, &mut add);
+        if !quick {
+            repose(b, &mut add);
+            drum(b, &mut add);
+        }
     }
     out
 }
@@ -379,6 +395,105 @@ fn energy(quick: bool, b: BackendKind, add: &mut impl FnMut(Check)) {
     ));
 }
 
+/// The angle of repose rises with μ_s and with μ_r (see the module's doc).
+fn repose(b: BackendKind, add: &mut impl FnMut(Check)) {
+    use super::repose::{GRAINS, REST_KE_PER_GRAIN_J, pour};
+    let mut heap = |mu_s, mu_r| {
+        let h = pour(mu_s, mu_r, GRAINS, 7, 2.5, 0.5, b);
+        let case = format!("repose mu_s={mu_s} mu_r={mu_r}");
+        let rest = Tolerance::AtMost(REST_KE_PER_GRAIN_J);
+        add(check(
+            &case,
+            b,
+            "ke_per_grain_J",
+            h.ke_per_grain_j,
+            0.0,
+            rest,
+        ));
+        h.angle_deg
+    };
+    let base = heap(0.5, 0.1);
+    let rough = heap(1.0, 0.1);
+    let rolling = heap(0.5, 0.3);
+    let rise = Tolerance::AtLeast(3.0);
+    add(check(
+        "repose mu_s 0.5->1.0",
+        b,
+        "angle_rise_deg",
+        rough - base,
+        0.0,
+        rise,
+    ));
+    add(check(
+        "repose mu_r 0.1->0.3",
+        b,
+        "angle_rise_deg",
+        rolling - base,
+        0.0,
+        rise,
+    ));
+}
+
+/// Drum regimes at Fr = 1e-3, 0.3 and 3 (see the module's doc).
+fn drum(b: BackendKind, add: &mut impl FnMut(Check)) {
+    use super::drum::drum_at_froude;
+    let rolling = drum_at_froude(1e-3, 3.0, 0.5, b);
+    let case = "drum Fr=0.001 (rolling)";
+    add(check(
+        case,
+        b,
+        "airborne_fraction",
+        rolling.airborne,
+        0.0,
+        Tolerance::AtMost(0.05),
+    ));
+    let bottom = Tolerance::AtLeast(0.3);
+    add(check(
+        case,
+        b,
+        "com_offset_over_R",
+        rolling.com_offset_over_r,
+        0.0,
+        bottom,
+    ));
+    let cataract = drum_at_froude(0.3, 2.0, 0.5, b);
+    let case = "drum Fr=0.3 (cataracting)";
+    add(check(
+        case,
+        b,
+        "airborne_fraction",
+        cataract.airborne,
+        0.0,
+        Tolerance::AtLeast(0.15),
+    ));
+    add(check(
+        case,
+        b,
+        "com_offset_over_R",
+        cataract.com_offset_over_r,
+        0.0,
+        bottom,
+    ));
+    let ring = drum_at_froude(3.0, 2.0, 0.5, b);
+    let case = "drum Fr=3 (centrifuging)";
+    add(check(
+        case,
+        b,
+        "com_offset_over_R",
+        ring.com_offset_over_r,
+        0.0,
+        Tolerance::AtMost(0.1),
+    ));
+    add(check(
+        case,
+        b,
+        "co_rotation",
+        ring.co_rotation,
+        0.0,
+        Tolerance::AtLeast(0.9),
+    ));
+}
+
 /// Write `validation.csv` into `dir`.
 pub fn write_csv(rows: &[Check], dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
@@ -404,6 +519,7 @@ pub fn error_over_tolerance(c: &Check) -> Option<f64> {
     match c.tolerance {
         Tolerance::Relative(t) => Some((c.measured - c.expected).abs() / (t * c.expected.abs())),
         Tolerance::AtMost(m) => Some(c.measured / m),
+        Tolerance::AtLeast(m) if c.measured > 0.0 && m > 0.0 => Some(m / c.measured),
         Tolerance::Negative | Tolerance::Positive | Tolerance::AtLeast(_) => None,
     }
 }

@@ -26,6 +26,7 @@ fn material(name: &str, young: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
 fn plane(name: &str, point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
         removed_at_s: None,
+        motion: None,
         name: name.into(),
         material,
         shape: WallShape::Plane { point, normal },
@@ -188,6 +189,7 @@ fn cylinders_and_meshes() {
     m.walls = vec![
         Wall {
             removed_at_s: None,
+            motion: None,
             name: "silo".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -203,6 +205,7 @@ fn cylinders_and_meshes() {
         },
         Wall {
             removed_at_s: None,
+            motion: None,
             name: "tube".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -218,6 +221,7 @@ fn cylinders_and_meshes() {
         },
         Wall {
             removed_at_s: None,
+            motion: None,
             name: "drum".into(),
             material: 1,
             shape: WallShape::Cylinder {
@@ -233,6 +237,7 @@ fn cylinders_and_meshes() {
         },
         Wall {
             removed_at_s: None,
+            motion: None,
             name: "tri".into(),
             material: 0,
             shape: WallShape::Mesh {
@@ -303,6 +308,7 @@ fn unsupported_models_are_refused_with_the_reason() {
     let mut m = base.clone();
     m.walls = vec![Wall {
         removed_at_s: None,
+        motion: None,
         name: "lying".into(),
         material: 1,
         shape: WallShape::Cylinder {
@@ -387,6 +393,7 @@ fn gates_removed_walls_and_the_sink() {
     m.walls = vec![
         Wall {
             removed_at_s: None,
+            motion: None,
             name: "silo".into(),
             material: 1,
             shape: WallShape::Cylinder {

@@ -50,6 +50,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
     }
     let silo = |name: &str, radius_m: f64, orifice_radius_m: f64| Wall {
         removed_at_s: None,
+        motion: None,
         name: name.into(),
         material: 1,
         shape: WallShape::Cylinder {
@@ -73,6 +74,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
     };
     let floor = Wall {
         removed_at_s: None,
+        motion: None,
         name: "catch".into(),
         material: 1,
         shape: WallShape::Mesh {
@@ -110,6 +112,7 @@ fn liggghts_turns_a_rotating_cylinder_the_same_way() {
     m.grains.velocity.iter_mut().for_each(|v| *v = Vec3::ZERO);
     m.walls = vec![Wall {
         removed_at_s: None,
+        motion: None,
         name: "turntable".into(),
         material: 1,
         shape: WallShape::Cylinder {

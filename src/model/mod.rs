@@ -6,10 +6,12 @@
 
 mod grains;
 mod laws;
+mod motion;
 mod walls;
 
 pub use grains::{GrainSet, Species};
 pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
+pub use motion::{Motion, Pose};
 pub use walls::{Wall, WallShape};
 
 use crate::math::Vec3;

@@ -59,4 +59,7 @@ pub struct Wall {
     /// Time at which the wall is taken away (s): a gate, e.g. the plate under a silo's
     /// orifice. None: the wall stays for the whole run.
     pub removed_at_s: Option<f64>,
+    /// Prescribed motion; None: the wall stays where it is (a cylinder's own
+    /// `angular_velocity_rad_s` turns it in place).
+    pub motion: Option<super::Motion>,
 }

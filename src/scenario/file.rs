@@ -19,7 +19,8 @@ pub use super::file_grains::{
 };
 pub use super::file_laws::{FrictionSpec, NormalLawSpec, RollingLawSpec, TangentialLawSpec};
 pub use super::file_walls::{
-    BoxWallSpec, CylinderWallSpec, MeshWallSpec, PlaneWallSpec, RotationSpec, WallSpec,
+    BoxWallSpec, CylinderWallSpec, MeshWallSpec, MotionSpec, OscillationMotionSpec, PlaneWallSpec,
+    RotationMotionSpec, RotationSpec, TranslationMotionSpec, WallSpec,
 };
 
 /// A 3-vector `[x, y, z]`.

@@ -31,6 +31,75 @@ pub struct WallSpec {
     /// orifice that opens it. Default: the wall stays for the whole run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub removed_at_s: Option<f64>,
+    /// Prescribed motion of the whole wall. Default: none (the wall stays put).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
+}
+
+/// A wall's prescribed motion: exactly one of `rotation`, `translation` or `oscillation`.
+/// The wall's shape is given where it is at t = 0 and moves rigidly from there.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// Rotation about an axis through a point (impellers, tumbling vessels, drums).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<RotationMotionSpec>,
+    /// Translation at constant velocity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub translation: Option<TranslationMotionSpec>,
+    /// Sinusoidal oscillation d(t) = A (sin(2π f τ + φ) − sin φ), τ = t − start_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oscillation: Option<OscillationMotionSpec>,
+}
+
+/// Rotation about the axis through `point_m` along `axis`, right-handed; at rest until
+/// `start_s`, then ω rises linearly to its full value over `ramp_s`.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RotationMotionSpec {
+    /// A point of the axis (m).
+    pub point_m: Vec3Spec,
+    /// Axis direction (normalised; non-zero).
+    pub axis: Vec3Spec,
+    /// Angular velocity (rad/s, signed). Give this or `rpm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_rad_s: Option<f64>,
+    /// Revolutions per minute (signed). Give this or `omega_rad_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rpm: Option<f64>,
+    /// Ramp-up time (s, ≥ 0). Default 0 (full speed at the start).
+    #[serde(default)]
+    pub ramp_s: f64,
+    /// Start time (s, ≥ 0). Default 0.
+    #[serde(default)]
+    pub start_s: f64,
+}
+
+/// Translation at `velocity_m_s` from `start_s` on.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TranslationMotionSpec {
+    /// Velocity (m/s).
+    pub velocity_m_s: Vec3Spec,
+    /// Start time (s, ≥ 0). Default 0.
+    #[serde(default)]
+    pub start_s: f64,
+}
+
+/// Oscillation with amplitude vector `amplitude_m` at `frequency_hz`.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OscillationMotionSpec {
+    /// Amplitude vector A (m).
+    pub amplitude_m: Vec3Spec,
+    /// Frequency f (Hz), > 0.
+    pub frequency_hz: f64,
+    /// Phase φ (degrees). Default 0.
+    #[serde(default)]
+    pub phase_deg: f64,
+    /// Start time (s, ≥ 0). Default 0.
+    #[serde(default)]
+    pub start_s: f64,
 }
 
 /// An infinite plane; grains live on the side its normal points to.

@@ -5,11 +5,11 @@ use std::sync::Arc;
 
 use crate::geometry::mesh_io::{Placement, load_mesh, place};
 use crate::math::Vec3;
-use crate::model::{Material, Wall, WallShape};
+use crate::model::{Material, Motion, Wall, WallShape};
 
 use super::ScenarioError;
-use super::file::{BoxWallSpec, CylinderWallSpec, MeshWallSpec, WallSpec};
-use super::validate::{Ctx, quoted_list, unique_names, vec};
+use super::file::{BoxWallSpec, CylinderWallSpec, MeshWallSpec, MotionSpec, WallSpec};
+use super::validate::{Ctx, num, quoted_list, unique_names, vec};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -66,9 +66,14 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
                  wall per shape)",
             ));
         }
+        let motion = match &w.motion {
+            Some(m) => Some(motion(cx, &format!("{base}.motion"), m, w)?),
+            None => None,
+        };
         let mut add = |name: String, shape: WallShape| {
             out.push(Wall {
                 removed_at_s,
+                motion,
                 name,
                 material,
                 shape,
@@ -100,6 +105,121 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
     let names: Vec<&str> = out.iter().map(|w| w.name.as_str()).collect();
     unique_names(cx, &names, |k| format!("walls[{}].name", from[k]), "wall")?;
     Ok(out)
+}
+
+/// A wall's motion, checked: one kind, finite values, and no rotation of infinite planes.
+fn motion(cx: &Ctx, field: &str, m: &MotionSpec, w: &WallSpec) -> Result<Motion> {
+    let given: Vec<&str> = [
+        ("rotation", m.rotation.is_some()),
+        ("translation", m.translation.is_some()),
+        ("oscillation", m.oscillation.is_some()),
+    ]
+    .iter()
+    .filter(|(_, on)| *on)
+    .map(|(k, _)| *k)
+    .collect();
+    if given.len() != 1 {
+        return Err(cx.invalid(
+            field,
+            if given.is_empty() {
+                "has no motion".to_string()
+            } else {
+                format!("has several motions ({})", quoted_list(&given))
+            },
+            "give exactly one of \"rotation\", \"translation\" or \"oscillation\"",
+        ));
+    }
+    let finite = |f: String, v: f64, what: &str| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(cx.invalid(
+                f,
+                format!("= {} is not a number: {what}", num(v)),
+                "give a finite value",
+            ))
+        }
+    };
+    if let Some(r) = &m.rotation {
+        let f = format!("{field}.rotation");
+        if w.plane.is_some() || w.cuboid.is_some() {
+            return Err(cx.invalid(
+                f,
+                "turns an infinite plane, which sweeps the whole space",
+                "make the rotating flat wall a mesh (a finite plate), or translate or \
+                 oscillate the plane",
+            ));
+        }
+        if w.cylinder
+            .as_ref()
+            .is_some_and(|c| c.angular_velocity_rad_s != 0.0)
+        {
+            return Err(cx.invalid(
+                f,
+                "is given with the cylinder's own angular_velocity_rad_s",
+                "give the spin once: remove angular_velocity_rad_s, or the rotation",
+            ));
+        }
+        let omega = match (r.omega_rad_s, r.rpm) {
+            (Some(w), None) => finite(format!("{f}.omega_rad_s"), w, "the angular velocity")?,
+            (None, Some(n)) => {
+                finite(format!("{f}.rpm"), n, "the speed")? * std::f64::consts::TAU / 60.0
+            }
+            (given_omega, _) => {
+                return Err(cx.invalid(
+                    f,
+                    if given_omega.is_some() {
+                        "gives both omega_rad_s and rpm"
+                    } else {
+                        "gives no speed"
+                    },
+                    "give one of omega_rad_s (rad/s) or rpm",
+                ));
+            }
+        };
+        return Ok(Motion::Rotation {
+            point: Vec3::from_array(r.point_m),
+            axis: cx.direction(&format!("{f}.axis"), r.axis)?,
+            omega_rad_s: omega,
+            ramp_s: cx.non_negative(&format!("{f}.ramp_s"), r.ramp_s, "the ramp-up time")?,
+            start_s: cx.non_negative(&format!("{f}.start_s"), r.start_s, "the start time")?,
+        });
+    }
+    if let Some(t) = &m.translation {
+        let f = format!("{field}.translation");
+        let v = Vec3::from_array(t.velocity_m_s);
+        if !v.is_finite() {
+            return Err(cx.invalid(
+                format!("{f}.velocity_m_s"),
+                format!("= {} is not a velocity", vec(t.velocity_m_s)),
+                "give three finite numbers (m/s)",
+            ));
+        }
+        return Ok(Motion::Translation {
+            velocity_m_s: v,
+            start_s: cx.non_negative(&format!("{f}.start_s"), t.start_s, "the start time")?,
+        });
+    }
+    let o = m.oscillation.as_ref().expect("one motion is given");
+    let f = format!("{field}.oscillation");
+    let a = Vec3::from_array(o.amplitude_m);
+    if !a.is_finite() {
+        return Err(cx.invalid(
+            format!("{f}.amplitude_m"),
+            format!("= {} is not an amplitude", vec(o.amplitude_m)),
+            "give three finite numbers (m)",
+        ));
+    }
+    Ok(Motion::Oscillation {
+        amplitude_m: a,
+        frequency_hz: cx.positive(
+            &format!("{f}.frequency_hz"),
+            o.frequency_hz,
+            "the frequency",
+        )?,
+        phase_rad: finite(format!("{f}.phase_deg"), o.phase_deg, "the phase")?.to_radians(),
+        start_s: cx.non_negative(&format!("{f}.start_s"), o.start_s, "the start time")?,
+    })
 }
 
 /// The inward-facing planes of a box wall, named by their face suffix.

@@ -17,14 +17,16 @@
 //! spinning barriers between the phases of each step, instead of one rayon region per loop.
 
 mod chunked;
+mod moving;
 mod neighbours;
 mod team;
 mod team_step;
 mod walls;
 
+pub use moving::Moving;
 pub use neighbours::{Entry, NeighbourList};
 pub use team_step::StopTest;
-pub use walls::{EngineWall, NearWalls, WallSlot, engine_walls};
+pub use walls::{EngineWall, NearWalls, WallGeom, WallSlot, engine_walls};
 
 use std::sync::Arc;
 
@@ -36,7 +38,8 @@ use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 use crate::model::Model;
-use walls::{Scratch, WallPass};
+use crate::model::Pose;
+use walls::{Scratch, WallPass, poses_at};
 
 /// How a backend finds candidate contacts.
 pub trait Search: Send + Sync {
@@ -56,8 +59,15 @@ pub trait Search: Send + Sync {
     }
 
     /// Into `out`: the triangles of mesh wall `w` whose bounding boxes meet the box
-    /// around the sphere (`c`, `r`), sorted, without duplicates.
+    /// around the sphere (`c`, `r`; in the wall's own frame, where its triangles were
+    /// given), sorted, without duplicates.
     fn triangles(&self, w: usize, c: Vec3, r: f64, out: &mut Vec<u32>);
+
+    /// Place the walls at `poses` (one per wall, from their motion; called before the
+    /// pairs of a rebuild are asked for, only when some wall moves).
+    fn place_walls(&mut self, poses: &[Pose]) {
+        let _ = poses;
+    }
 }
 
 /// What a checkpoint keeps of an engine: every contact history, so that a resumed run
@@ -92,8 +102,8 @@ pub struct Engine<S: Search> {
     search: S,
     list: NeighbourList,
     walls: Vec<EngineWall>,
-    /// Each wall's removal time (s; infinite for a wall that stays).
-    until: Vec<f64>,
+    /// The walls' poses at the last serial evaluation (empty when none moves).
+    poses: Vec<Pose>,
     near: NearWalls,
     pool: Arc<rayon::ThreadPool>,
     step: u64,
@@ -112,11 +122,7 @@ impl<S: Search> Engine<S> {
             search,
             list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
             walls: engine_walls(model),
-            until: model
-                .walls
-                .iter()
-                .map(|w| w.removed_at_s.unwrap_or(f64::INFINITY))
-                .collect(),
+            poses: Vec::new(),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
             pool: Arc::new(pool.build().unwrap_or_else(|_| {
@@ -192,7 +198,7 @@ impl<S: Search> Backend for Engine<S> {
             pool,
             ..
         } = self;
-        pool.install(|| rebuild(list, near, walls, search, s));
+        pool.install(|| rebuild(list, near, walls, search, s, s.time));
     }
 
     fn advance(
@@ -208,10 +214,11 @@ impl<S: Search> Backend for Engine<S> {
 }
 
 impl<S: Search> Engine<S> {
-    fn wall_pass<'a>(&'a self, ia: &'a Interactions) -> WallPass<'a, S> {
+    fn wall_pass<'a>(&'a self, ia: &'a Interactions, time: f64) -> WallPass<'a, S> {
         WallPass {
             walls: &self.walls,
-            until: &self.until,
+            poses: &self.poses,
+            time,
             search: &self.search,
             wall_material: &ia.wall_material,
             laws: &ia.laws,
@@ -235,6 +242,7 @@ impl<S: Search> Engine<S> {
             s,
             false,
         );
+        poses_at(&self.walls, s.time, &mut self.poses);
         zero(&mut s.f);
         zero(&mut s.t);
         zero(&mut s.impulse);
@@ -242,7 +250,7 @@ impl<S: Search> Engine<S> {
         let mut near = std::mem::take(&mut self.near);
         let mut scratch = std::mem::take(&mut self.scratch);
         {
-            let pass = self.wall_pass(ia);
+            let pass = self.wall_pass(ia, s.time);
             for k in 0..near.grains.len() {
                 let i = near.grains[k] as usize;
                 let (walls, slots) = near.parts(k);
@@ -282,7 +290,7 @@ impl<S: Search> Engine<S> {
             search,
             list,
             walls,
-            until,
+            poses,
             near,
             pool,
             step,
@@ -291,9 +299,11 @@ impl<S: Search> Engine<S> {
         } = self;
         let stats = pool.install(|| {
             refresh(list, near, walls, search, s, true);
+            poses_at(walls, s.time, poses);
             let pass = WallPass {
                 walls,
-                until,
+                poses,
+                time: s.time,
                 search,
                 wall_material: &ia.wall_material,
                 laws,
@@ -336,7 +346,8 @@ impl<S: Search> Engine<S> {
     }
 }
 
-/// Rebuild the list and the near walls if some grain moved more than half the skin.
+/// Rebuild the list and the near walls if some grain or wall moved half the skin (the
+/// positions are those of `s.time`).
 fn refresh<S: Search>(
     list: &mut NeighbourList,
     near: &mut NearWalls,
@@ -345,21 +356,27 @@ fn refresh<S: Search>(
     s: &GrainState,
     parallel: bool,
 ) {
-    if list.stale(s, parallel) {
-        rebuild(list, near, walls, search, s);
+    if list.stale(s, parallel) || near.walls_moved(walls, s.time, list.skin) {
+        rebuild(list, near, walls, search, s, s.time);
     }
 }
 
-/// Rebuild the list and the near walls at the current positions.
+/// Rebuild the list and the near walls at the current positions, of time `time` (s).
 fn rebuild<S: Search>(
     list: &mut NeighbourList,
     near: &mut NearWalls,
     walls: &[EngineWall],
     search: &mut S,
     s: &GrainState,
+    time: f64,
 ) {
+    if walls.iter().any(|w| w.moving.is_some()) {
+        let mut poses = Vec::new();
+        poses_at(walls, time, &mut poses);
+        search.place_walls(&poses);
+    }
     list.rebuild(s, search);
-    near.rebuild(walls, search, s, list.skin);
+    near.rebuild(walls, search, s, list.skin, time);
 }
 
 fn zero(v: &mut [Vec3]) {

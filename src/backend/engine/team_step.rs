@@ -27,7 +27,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
 use super::neighbours::Hist;
 use super::team::{self, Member, Parts, Pooled};
-use super::walls::{Scratch, WallPass};
+use super::walls::{Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search, rebuild};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
@@ -95,7 +95,9 @@ impl<S: Search> Engine<S> {
                 pool,
                 ..
             } = self;
-            pool.install(|| rebuild(list, near, walls, search, s));
+            // the run ended after a drift: the positions are those of the next step
+            let time = (s.step + 1) as f64 * integ.dt;
+            pool.install(|| rebuild(list, near, walls, search, s, time));
             drift = false;
         }
         taken
@@ -123,12 +125,16 @@ impl<S: Search> Engine<S> {
             search,
             list,
             walls,
-            until,
             near,
             pool,
             step: base_step,
             ..
         } = self;
+        // the state's step count at the start: the positions evaluated after `k` steps
+        // of this run are those of step s.step + k + 1
+        let (step0, skin_now) = (s.step, list.skin);
+        let time_of = |k: u64| (step0 + k + 1) as f64 * integ.dt;
+        let any_moving = walls.iter().any(|w| w.moving.is_some());
         let ListParts {
             entries,
             hist,
@@ -154,6 +160,8 @@ impl<S: Search> Engine<S> {
             }
         };
         let out = Parts::new(out);
+        let ref_time = near.ref_time();
+        let near_moved = |t: f64| walls_moved(walls, ref_time, t, skin_now);
         let near = near.split();
         let (near_grains, near_start, near_walls) = (near.grains, near.start, near.walls);
         let near_slots = Parts::new(near.slots);
@@ -311,8 +319,10 @@ impl<S: Search> Engine<S> {
             }
         };
 
+        let near_ref = &near_moved;
         let body = |m: &Member<'_>| -> (u64, End, StepStats) {
             let mut scratch = Scratch::default();
+            let mut poses = Vec::new();
             let [mut drifts, mut wall_turns, mut kicks] =
                 [&drift_claims, &wall_claims, &kick_claims].map(|c| c.turn(m.count));
             let [mut crosses, mut gathers] =
@@ -327,7 +337,7 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                if p.flag {
+                if p.flag || (any_moving && near_ref(time_of(0))) {
                     return (0, End::Rebuild, StepStats::default());
                 }
             }
@@ -338,9 +348,12 @@ impl<S: Search> Engine<S> {
                     // SAFETY: until the final kick nobody writes the state's vectors
                     // (f, t and impulse are taken out of it)
                     let st = unsafe { shared.get() };
+                    let time = time_of(steps);
+                    poses_at(walls, time, &mut poses);
                     let pass = WallPass {
                         walls,
-                        until,
+                        poses: &poses,
+                        time,
                         search: &*search,
                         wall_material: &ia.wall_material,
                         laws,
@@ -397,7 +410,7 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                if q.flag {
+                if q.flag || (any_moving && near_ref(time_of(steps))) {
                     return (steps, End::Rebuild, p.stats);
                 }
             }

@@ -1,11 +1,13 @@
 //! Walls in the engine: planes, cylinders and triangle meshes (whose candidate triangles
-//! come from the backend's search), each near grain's wall contacts with their histories.
+//! come from the backend's search), fixed or moving (`moving.rs`), each near grain's wall
+//! contacts with their histories.
 
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use super::Search;
+use super::moving::{Moving, wall_velocity};
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::interact::WALL;
 use crate::dynamics::{
@@ -16,10 +18,20 @@ use crate::geometry::mesh_contact::{MeshContact, MeshTopology, sphere_mesh_conta
 use crate::geometry::triangle::closest_point;
 use crate::geometry::walls::{AnalyticContact, Cylinder, plane_contact};
 use crate::math::Vec3;
-use crate::model::{Model, WallShape};
+use crate::model::{Model, Pose, WallShape};
 
 /// A wall as the engine evaluates it.
-pub enum EngineWall {
+pub struct EngineWall {
+    /// Its shape, in its own frame.
+    pub geom: WallGeom,
+    /// Its motion, if it moves.
+    pub moving: Option<Moving>,
+    /// Its removal time (s): from then on it has no contacts (infinite: it stays).
+    pub until: f64,
+}
+
+/// A wall's shape as the engine evaluates it.
+pub enum WallGeom {
     /// Plane through `point` with unit `normal` to the grains' side.
     Plane {
         /// A point of the plane.
@@ -43,20 +55,52 @@ pub fn engine_walls(model: &Model) -> Vec<EngineWall> {
     model
         .walls
         .iter()
-        .map(|w| match &w.shape {
-            WallShape::Plane { point, normal } => EngineWall::Plane {
-                point: *point,
-                normal: *normal,
+        .map(|w| EngineWall {
+            geom: match &w.shape {
+                WallShape::Plane { point, normal } => WallGeom::Plane {
+                    point: *point,
+                    normal: *normal,
+                },
+                WallShape::Cylinder { .. } => {
+                    WallGeom::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
+                }
+                WallShape::Mesh { mesh, .. } => WallGeom::Mesh {
+                    mesh: mesh.clone(),
+                    topo: MeshTopology::new(mesh),
+                },
             },
-            WallShape::Cylinder { .. } => {
-                EngineWall::Cylinder(Cylinder::from_shape(&w.shape).expect("a cylinder"))
-            }
-            WallShape::Mesh { mesh, .. } => EngineWall::Mesh {
-                mesh: mesh.clone(),
-                topo: MeshTopology::new(mesh),
-            },
+            moving: Moving::of(w),
+            until: w.removed_at_s.unwrap_or(f64::INFINITY),
         })
         .collect()
+}
+
+/// The pose of every wall at `t` into `out` (the identity for fixed walls); left empty
+/// when no wall moves.
+pub fn poses_at(walls: &[EngineWall], t: f64, out: &mut Vec<Pose>) {
+    out.clear();
+    if walls.iter().any(|w| w.moving.is_some()) {
+        out.extend(
+            walls
+                .iter()
+                .map(|w| w.moving.as_ref().map_or(Pose::IDENTITY, |m| m.pose(t))),
+        );
+    }
+}
+
+/// Whether some wall has moved half the skin between `t0` and `t1`.
+pub fn walls_moved(walls: &[EngineWall], t0: f64, t1: f64, skin: f64) -> bool {
+    walls.iter().any(|w| {
+        w.moving
+            .as_ref()
+            .is_some_and(|m| m.moved(t0, t1) >= 0.5 * skin)
+    })
+}
+
+/// The pose of wall `w` in `poses` (from [`poses_at`]).
+#[inline]
+fn pose_of(poses: &[Pose], w: usize) -> Pose {
+    poses.get(w).copied().unwrap_or(Pose::IDENTITY)
 }
 
 /// The grains within the skin of some wall, with those walls and their wall-contact
@@ -73,6 +117,8 @@ pub struct NearWalls {
     walls: Vec<u16>,
     /// Wall-contact histories, by position in `grains`.
     slots: Vec<Vec<WallSlot>>,
+    /// The time (s) of the positions and wall poses of the last rebuild.
+    ref_time: f64,
 }
 
 /// [`NearWalls`] split into its index (read-only) and its histories.
@@ -88,17 +134,32 @@ pub struct NearParts<'a> {
 }
 
 impl NearWalls {
-    /// Rebuild for the current positions, carrying the histories of grains that stay near.
+    /// Whether some wall has moved half the skin since the last rebuild, at `time`.
+    pub fn walls_moved(&self, walls: &[EngineWall], time: f64, skin: f64) -> bool {
+        walls_moved(walls, self.ref_time, time, skin)
+    }
+
+    /// The time of the last rebuild's positions (s).
+    pub fn ref_time(&self) -> f64 {
+        self.ref_time
+    }
+
+    /// Rebuild for the current positions (at `time`), carrying the histories of grains
+    /// that stay near.
     pub fn rebuild<S: Search>(
         &mut self,
         walls: &[EngineWall],
         search: &S,
         s: &GrainState,
         skin: f64,
+        time: f64,
     ) {
+        self.ref_time = time;
         if walls.is_empty() {
             return;
         }
+        let mut poses = Vec::new();
+        poses_at(walls, time, &mut poses);
         let old_grains = std::mem::take(&mut self.grains);
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();
@@ -117,19 +178,18 @@ impl NearWalls {
                     if !s.present(i) {
                         return;
                     }
-                    let (c, reach) = (s.x[i], s.radius[i] + skin);
+                    let (x, reach) = (s.x[i], s.radius[i] + skin);
                     for (w, wall) in walls.iter().enumerate() {
-                        let close = match wall {
-                            EngineWall::Plane { point, normal } => {
-                                (c - *point).dot(*normal) < reach
-                            }
-                            EngineWall::Cylinder(cyl) => {
+                        let c = pose_of(&poses, w).to_own(x);
+                        let close = match &wall.geom {
+                            WallGeom::Plane { point, normal } => (c - *point).dot(*normal) < reach,
+                            WallGeom::Cylinder(cyl) => {
                                 // shut, the bottom reaches every grain the open one does
                                 tmp.clear();
-                                cyl.at(s.time).contacts(c, reach, tmp);
+                                cyl.at(time).contacts(c, reach, tmp);
                                 !tmp.is_empty()
                             }
-                            EngineWall::Mesh { mesh, .. } => {
+                            WallGeom::Mesh { mesh, .. } => {
                                 search.may_touch_mesh(w, i) && {
                                     search.triangles(w, c, reach, tris);
                                     within(mesh, tris, c, reach)
@@ -216,6 +276,7 @@ impl NearWalls {
     /// Take up `near` (from [`Self::histories`]) for the next [`Self::rebuild`] to carry.
     pub fn carry(&mut self, near: Vec<(u32, Vec<WallSlot>)>) {
         (self.grains, self.slots) = near.into_iter().unzip();
+        self.ref_time = f64::NEG_INFINITY;
         self.start.clear();
         self.walls.clear();
     }
@@ -260,8 +321,10 @@ pub struct Scratch {
 pub struct WallPass<'a, S> {
     /// Walls.
     pub walls: &'a [EngineWall],
-    /// Each wall's removal time (s): from then on it has no contacts.
-    pub until: &'a [f64],
+    /// Each wall's pose at `time` (from [`poses_at`]; empty when no wall moves).
+    pub poses: &'a [Pose],
+    /// The time of the positions evaluated (s).
+    pub time: f64,
     /// The search that gives a mesh's candidate triangles.
     pub search: &'a S,
     /// Wall materials.
@@ -295,48 +358,54 @@ impl<S: Search> WallPass<'_, S> {
         }
         for &w in near {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
-            if s.time >= self.until[w] {
+            if self.time >= wall.until {
                 continue;
             }
-            match wall {
-                EngineWall::Plane { point, normal } => {
-                    if let Some(pc) = plane_contact(c, r, *point, *normal) {
-                        self.one(s, i, w, &pc, Vec3::ZERO, &[], slots, &mut acc, &mut stats);
+            // the grain in the wall's own frame; normals and velocities back in the world
+            let pose = pose_of(self.poses, w);
+            let moving = wall.moving.as_ref();
+            let x = if moving.is_some() { pose.to_own(c) } else { c };
+            let world = |pc: &AnalyticContact, own_spin: Vec3| match moving {
+                None => (*pc, own_spin),
+                Some(m) => {
+                    let normal = pose.dir_to_world(pc.normal);
+                    let p = c + (r - pc.overlap) * normal;
+                    let v = wall_velocity(m, &pose, self.time, p, own_spin);
+                    (AnalyticContact { normal, ..*pc }, v)
+                }
+            };
+            match &wall.geom {
+                WallGeom::Plane { point, normal } => {
+                    if let Some(pc) = plane_contact(x, r, *point, *normal) {
+                        let (pc, v) = world(&pc, Vec3::ZERO);
+                        self.one(s, i, w, &pc, v, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                EngineWall::Cylinder(cyl) => {
+                WallGeom::Cylinder(cyl) => {
                     scr.analytic.clear();
-                    cyl.at(s.time).contacts(c, r, &mut scr.analytic);
+                    cyl.at(self.time).contacts(x, r, &mut scr.analytic);
                     for pc in &scr.analytic {
-                        let v = cyl.velocity_at(c + (r - pc.overlap) * pc.normal);
-                        self.one(s, i, w, pc, v, &[], slots, &mut acc, &mut stats);
+                        let spin = cyl.velocity_at(x + (r - pc.overlap) * pc.normal);
+                        let (pc, v) = world(pc, spin);
+                        self.one(s, i, w, &pc, v, &[], slots, &mut acc, &mut stats);
                     }
                 }
-                EngineWall::Mesh { mesh, topo } => {
-                    self.search.triangles(w, c, r, &mut scr.tris);
+                WallGeom::Mesh { mesh, topo } => {
+                    self.search.triangles(w, x, r, &mut scr.tris);
                     scr.mesh.clear();
-                    sphere_mesh_contacts(c, r, mesh, topo, &scr.tris, &mut scr.mesh);
+                    sphere_mesh_contacts(x, r, mesh, topo, &scr.tris, &mut scr.mesh);
                     for mc in &scr.mesh {
                         scr.nbrs.clear();
                         for v in mesh.triangles[mc.triangle as usize] {
                             scr.nbrs.extend_from_slice(topo.vertex_triangles(v));
                         }
-                        let pc = AnalyticContact {
+                        let own = AnalyticContact {
                             feature: mc.triangle,
                             normal: -mc.normal,
                             overlap: mc.overlap,
                         };
-                        self.one(
-                            s,
-                            i,
-                            w,
-                            &pc,
-                            Vec3::ZERO,
-                            &scr.nbrs,
-                            slots,
-                            &mut acc,
-                            &mut stats,
-                        );
+                        let (pc, v) = world(&own, Vec3::ZERO);
+                        self.one(s, i, w, &pc, v, &scr.nbrs, slots, &mut acc, &mut stats);
                     }
                 }
             }

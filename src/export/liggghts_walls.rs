@@ -92,6 +92,12 @@ pub(crate) fn export_walls(
             what,
             fix,
         };
+        if w.motion.is_some() {
+            return Err(err(
+                "has a prescribed motion, which the export does not translate yet".into(),
+                "export the scene with the wall fixed (remove its motion), or run it in mixdem; a drum can spin with the cylinder's angular_velocity_rad_s, which the export turns into fix move/mesh",
+            ));
+        }
         match &w.shape {
             WallShape::Plane { point, normal } => {
                 let k = aligned_axis(*normal).ok_or_else(|| {

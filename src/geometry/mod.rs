@@ -1,5 +1,7 @@
-//! Geometry: triangle meshes (import, checks), sphere–triangle contact, analytic walls.
+//! Geometry: triangle meshes (import, checks, generators), sphere–triangle contact,
+//! analytic walls.
 
+pub mod generate;
 pub mod mesh;
 pub mod mesh_contact;
 pub mod mesh_io;

@@ -63,3 +63,48 @@ pub struct Wall {
     /// `angular_velocity_rad_s` turns it in place).
     pub motion: Option<super::Motion>,
 }
+
+impl Wall {
+    /// Farthest distance (m) of the wall's shape from its rotation's axis (0 without a
+    /// rotation; infinite for a plane, which only translates or oscillates).
+    pub fn motion_reach(&self) -> f64 {
+        let Some(motion) = self.motion else {
+            return 0.0;
+        };
+        match &self.shape {
+            WallShape::Mesh { mesh, .. } => mesh
+                .vertices
+                .iter()
+                .map(|v| motion.axis_distance(*v))
+                .fold(0.0, f64::max),
+            WallShape::Cylinder {
+                base,
+                axis,
+                radius_m,
+                height_m,
+                ..
+            } => {
+                let top = *base + *height_m * *axis;
+                motion.axis_distance(*base).max(motion.axis_distance(top)) + radius_m
+            }
+            WallShape::Plane { .. } => f64::INFINITY,
+        }
+    }
+
+    /// The fastest a point of the wall's surface moves (m/s): its motion, and a
+    /// cylinder's own spin.
+    pub fn max_surface_speed(&self) -> f64 {
+        let own = match self.shape {
+            WallShape::Cylinder {
+                radius_m,
+                angular_velocity_rad_s,
+                ..
+            } => angular_velocity_rad_s.abs() * radius_m,
+            _ => 0.0,
+        };
+        let moving = self
+            .motion
+            .map_or(0.0, |m| m.max_speed(self.motion_reach()));
+        own + moving
+    }
+}

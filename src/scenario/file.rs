@@ -176,11 +176,12 @@ pub struct RunSpec {
     pub dt_safety: Option<f64>,
     /// Highest relative impact speed expected (m/s), > 0, for the Hertz contact-time limit.
     /// Default: max(√(v² + 2 |g| h), 0.1 m/s) — the speed of the fastest grain after falling
-    /// through h — with v the largest initial grain surface speed |v| + |ω| r and h the
-    /// extent along gravity of all grain centres plus one largest diameter, or the drop from
-    /// the highest grain to the lowest floor (a plane facing up, a cylinder bottom with its
-    /// axis up, a mesh's lowest vertex) when that is larger. Set it when grains are driven
-    /// faster (e.g. by moving walls).
+    /// through h — with v the largest initial grain surface speed |v| + |ω| r, or the
+    /// fastest wall surface (a moving wall's motion at its farthest point from the axis, a
+    /// spinning cylinder's ω R) when that is larger, and h the extent along gravity of all
+    /// grain centres plus one largest diameter, or the drop from the highest grain to the
+    /// lowest floor (a plane facing up, a cylinder bottom with its axis up, a mesh's lowest
+    /// vertex) when that is larger. Set it when grains are driven faster still.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub expected_speed_m_s: Option<f64>,
     /// Interval between outputs (s), > 0. Default `duration_s` / 100.

@@ -85,14 +85,21 @@ pub(crate) fn run_control(
     })
 }
 
-/// max(√(v² + 2 |g| h), 0.1) with v the largest surface speed — see
+/// max(√(v² + 2 |g| h), 0.1) with v the largest surface speed of a grain or a wall — see
 /// `RunSpec::expected_speed_m_s`.
 fn default_expected_speed(gravity: Vec3, grains: &GrainSet, walls: &[Wall]) -> f64 {
     let surface = (0..grains.len())
         .map(|i| {
             grains.velocity[i].length() + grains.angular_velocity[i].length() * grains.radius[i]
         })
-        .fold(0.0, f64::max);
+        .fold(0.0, f64::max)
+        .max(
+            walls
+                .iter()
+                .map(|w| w.max_surface_speed())
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::max),
+        );
     let g = gravity.length();
     let mut drop = 0.0;
     if g > 0.0 && !grains.is_empty() {

@@ -9,7 +9,6 @@
 //! has moved half the skin: [`Moving::moved`] bounds the second (a rotation's angle
 //! times the farthest reach of the wall's shape from the axis).
 
-use crate::geometry::walls::Cylinder;
 use crate::math::Vec3;
 use crate::model::{Motion, Pose, Wall, WallShape};
 
@@ -29,20 +28,7 @@ impl Moving {
     /// The engine's view of `wall`'s motion, if it moves.
     pub fn of(wall: &Wall) -> Option<Moving> {
         let motion = wall.motion?;
-        let reach = match &wall.shape {
-            WallShape::Mesh { mesh, .. } => mesh
-                .vertices
-                .iter()
-                .map(|v| motion.axis_distance(*v))
-                .fold(0.0, f64::max),
-            WallShape::Cylinder { .. } => {
-                let c = Cylinder::from_shape(&wall.shape).expect("a cylinder");
-                let top = c.base + c.height * c.axis;
-                motion.axis_distance(c.base).max(motion.axis_distance(top)) + c.radius
-            }
-            // a plane only translates or oscillates (the scenario refuses a turning one)
-            WallShape::Plane { .. } => f64::INFINITY,
-        };
+        let reach = wall.motion_reach();
         let in_place = match (&wall.shape, motion) {
             (WallShape::Cylinder { base, axis: a, .. }, Motion::Rotation { axis, .. }) => {
                 a.cross(axis).length() < 1e-12 && motion.axis_distance(*base) < 1e-12

@@ -35,6 +35,8 @@ pub struct RapierSearch {
     grain_colliders: Vec<ColliderHandle>,
     /// A trimesh collider per wall (None for walls that are not meshes).
     mesh_colliders: Vec<Option<ColliderHandle>>,
+    /// The kinematic body carrying each moving mesh wall's collider.
+    wall_bodies: Vec<Option<RigidBodyHandle>>,
     /// Owner of each collider, by the handle's index.
     owners: Vec<Owner>,
     /// Overlapping grain–grain boxes (`i << 32 | j`, i < j), kept from the events.
@@ -78,7 +80,10 @@ impl RapierSearch {
             owners.push(Owner::Grain(i as u32));
         }
         let mut mesh_colliders = Vec::with_capacity(model.walls.len());
+        let mut wall_bodies = Vec::with_capacity(model.walls.len());
+        let mut bodies = RigidBodySet::new();
         for (w, wall) in model.walls.iter().enumerate() {
+            let mut body = None;
             let handle = match &wall.shape {
                 WallShape::Mesh { mesh, .. } => {
                     // a validated mesh is non-empty with indices in range, so parry takes
@@ -93,19 +98,29 @@ impl RapierSearch {
                     .active_collision_types(ActiveCollisionTypes::all())
                     .build();
                     owners.push(Owner::Wall(w as u32));
-                    Some(colliders.insert(co))
+                    if wall.motion.is_some() {
+                        // a moving mesh rides a kinematic body, placed at its pose before
+                        // each rebuild (`place_walls`); its triangles stay in its own frame
+                        let h = bodies.insert(RigidBodyBuilder::kinematic_position_based());
+                        body = Some(h);
+                        Some(colliders.insert_with_parent(co, h, &mut bodies))
+                    } else {
+                        Some(colliders.insert(co))
+                    }
                 }
                 _ => None,
             };
             mesh_colliders.push(handle);
+            wall_bodies.push(body);
         }
         RapierSearch {
             params,
             broad_phase: BroadPhaseBvh::new(),
             colliders,
-            bodies: RigidBodySet::new(),
+            bodies,
             grain_colliders,
             mesh_colliders,
+            wall_bodies,
             owners,
             grain_pairs: FxHashSet::default(),
             mesh_pairs: FxHashSet::default(),
@@ -140,6 +155,10 @@ impl RapierSearch {
         if self.first_update {
             modified.extend(self.mesh_colliders.iter().flatten());
             self.first_update = false;
+        } else {
+            // moving meshes have been placed anew
+            let moving = self.mesh_colliders.iter().zip(&self.wall_bodies);
+            modified.extend(moving.filter(|(_, b)| b.is_some()).filter_map(|(c, _)| *c));
         }
         self.events.clear();
         self.broad_phase.update(
@@ -202,6 +221,18 @@ impl Search for RapierSearch {
         self.mesh_pairs.contains(&((w as u64) << 32 | i as u64))
     }
 
+    fn place_walls(&mut self, poses: &[crate::model::Pose]) {
+        for (body, pose) in self.wall_bodies.iter().zip(poses) {
+            if let Some(h) = body {
+                let p = Pose::from_parts(pose.shift, pose.rot);
+                self.bodies[*h].set_position(p, false);
+            }
+        }
+        self.bodies
+            .propagate_modified_body_positions_to_colliders(&mut self.colliders);
+    }
+
+    /// `c` in the mesh's own frame: its BVH is in the collider's local coordinates.
     fn triangles(&self, w: usize, c: Vec3, r: f64, out: &mut Vec<u32>) {
         out.clear();
         let Some(h) = self.mesh_colliders[w] else {

@@ -1,0 +1,142 @@
+//! Moving walls: a grain rolling in a rotating drum whose shell is a triangle mesh
+//! against the same drum as an analytic cylinder, on both backends.
+
+use std::sync::Arc;
+
+use mixdem::experiments::build::{auto_dt, laws, material, model, plane, sim};
+use mixdem::geometry::generate::cylinder_shell;
+use mixdem::math::Vec3;
+use mixdem::model::*;
+use mixdem::run::BackendKind;
+
+const R_DRUM: f64 = 0.1;
+const R_GRAIN: f64 = 0.005;
+const DEPTH: f64 = 0.03;
+const OMEGA: f64 = 2.0;
+
+/// One grain at rest at the bottom of a drum (axis y) that spins up to ω = 2 rad/s over
+/// 0.05 s: the drum's shell a mesh of `segments` facets or an analytic cylinder.
+fn drum(segments: Option<u32>) -> Model {
+    let mut g = GrainSet::default();
+    let start = Vec3::new(0.0, 0.5 * DEPTH, -(R_DRUM - R_GRAIN));
+    g.push(R_GRAIN, 0, 0, start, Vec3::ZERO);
+    let spin = Motion::Rotation {
+        point: Vec3::ZERO,
+        axis: Vec3::Y,
+        omega_rad_s: OMEGA,
+        start_s: 0.0,
+        ramp_s: 0.05,
+    };
+    let shape = match segments {
+        // the vertices on a circle a little wider, so that the facets' mean radius is R
+        Some(n) => {
+            let half = std::f64::consts::PI / f64::from(n);
+            let r_v = R_DRUM * half / half.sin();
+            WallShape::Mesh {
+                mesh: Arc::new(cylinder_shell(r_v, DEPTH, n)),
+                source: "drum shell".into(),
+            }
+        }
+        None => WallShape::Cylinder {
+            base: Vec3::ZERO,
+            axis: Vec3::Y,
+            radius_m: R_DRUM,
+            height_m: DEPTH,
+            bottom: false,
+            orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
+            angular_velocity_rad_s: 0.0,
+        },
+    };
+    let shell = Wall {
+        name: "drum".into(),
+        material: 1,
+        shape,
+        removed_at_s: None,
+        motion: Some(spin),
+    };
+    let walls = vec![
+        shell,
+        plane(Vec3::ZERO, Vec3::Y, 1),
+        plane(Vec3::new(0.0, DEPTH, 0.0), -Vec3::Y, 1),
+    ];
+    let mats = vec![
+        material("glass", 1e7, 0.3, 2500.0, 0.5, 0.5, 0.4),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
+    ];
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
+    let mut m = model(mats, l, g, walls, Vec3::new(0.0, 0.0, -9.81));
+    m.control.expected_speed_m_s = 1.0;
+    m
+}
+
+/// The grain's angle about the axis from the bottom (rad) and its spin ω_y (rad/s),
+/// every 0.01 s for 1.5 s.
+fn trace(m: &Model, b: BackendKind) -> Vec<(f64, f64)> {
+    let mut s = sim(m, b, auto_dt(m, 0.2), Some(1), None);
+    let mut out = Vec::new();
+    let mut next = 0.0;
+    while s.state.time < 1.5 {
+        s.step();
+        if s.state.time >= next {
+            next += 0.01;
+            let x = s.state.x[0];
+            out.push((x.x.atan2(-x.z), s.state.w[0].y));
+        }
+    }
+    out
+}
+
+#[test]
+fn a_grain_rolls_alike_in_a_meshed_and_an_analytic_rotating_drum() {
+    let exact = trace(&drum(None), BackendKind::Kernel);
+    let meshed = trace(&drum(Some(1440)), BackendKind::Kernel);
+    let rapier = trace(&drum(Some(1440)), BackendKind::Rapier);
+    // rolling without slip on the wall, the grain swings about the bottom as a pendulum
+    // and its spin is ω_g = (ω R + (R − r) dφ/dt) / r: over the window its mean is
+    // ω R / r (40 rad/s) plus (R − r)/r times φ's change over the window's length. The
+    // mean of 0.01 s samples stands for the integral to about 0.2% (end weights)
+    let late: Vec<usize> = (0..exact.len())
+        .filter(|&k| k as f64 * 0.01 >= 0.3)
+        .collect();
+    let mean = |t: &[(f64, f64)]| late.iter().map(|&k| t[k].1).sum::<f64>() / late.len() as f64;
+    let swing = late.iter().map(|&k| exact[k].0.abs()).fold(0.0, f64::max);
+    eprintln!(
+        "mean spin: exact {:.4}, meshed {:.4}, rapier {:.4} rad/s; swing {swing:.4} rad",
+        mean(&exact),
+        mean(&meshed),
+        mean(&rapier)
+    );
+    let rolling = OMEGA * R_DRUM / R_GRAIN;
+    assert!(
+        swing > 0.05,
+        "the grain barely swings ({swing} rad): nothing to compare"
+    );
+    let (k0, k1) = (late[0], *late.last().unwrap());
+    for (name, t) in [("exact", &exact), ("meshed", &meshed), ("rapier", &rapier)] {
+        let dphi_dt = (t[k1].0 - t[k0].0) / ((k1 - k0) as f64 * 0.01);
+        let want = rolling + (R_DRUM - R_GRAIN) / R_GRAIN * dphi_dt;
+        let m = mean(t);
+        assert!(
+            (m - want).abs() < 0.01 * want,
+            "{name}: mean spin {m} against (ω R + (R − r) Δφ/Δt) / r = {want}"
+        );
+    }
+    // the traces, point by point: the angle within 1% of the swing, the spin within 1%
+    // of ω R / r
+    for (k, (e, m)) in exact.iter().zip(&meshed).enumerate() {
+        assert!(
+            (e.0 - m.0).abs() < 0.01 * swing && (e.1 - m.1).abs() < 0.01 * rolling,
+            "t = {:.2} s: exact {e:?}, meshed {m:?}",
+            k as f64 * 0.01
+        );
+    }
+    // the two backends find the same triangles: the same run
+    for (m, r) in meshed.iter().zip(&rapier) {
+        assert!((m.0 - r.0).abs() < 1e-9 && (m.1 - r.1).abs() < 1e-6);
+    }
+}

@@ -16,7 +16,8 @@ use mixdem::model::{Model, WallShape};
 /// One run's case and rate.
 struct Run {
     dir: PathBuf,
-    /// The backend, with `+grain_speed` when friction is selected by grain speed.
+    /// The backend, with `+grain_speed` when friction is selected by grain speed, and
+    /// `+e…`, `+E…` for a restitution or Young's modulus other than the paper's.
     backend: String,
     mu_s: f64,
     mu_d: f64,
@@ -92,13 +93,21 @@ fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> 
             dir.display()
         )
     })?;
-    let select = match model.laws.friction {
+    let mut select = match model.laws.friction {
         mixdem::model::FrictionMode::GrainSpeed { .. } => "+grain_speed",
         mixdem::model::FrictionMode::SlipSpeed { .. } => "",
-    };
+    }
+    .to_string();
+    // a sensitivity run: the grain settings that differ from the paper's silo
+    if mat.restitution != PAPER_RESTITUTION {
+        let _ = write!(select, "+e{}", mat.restitution);
+    }
+    if mat.young_pa != PAPER_YOUNG_PA {
+        let _ = write!(select, "+E{:e}", mat.young_pa);
+    }
     Ok(Run {
         dir: dir.to_path_buf(),
-        backend: meta["backend"].as_str().unwrap_or("?").to_lowercase() + select,
+        backend: meta["backend"].as_str().unwrap_or("?").to_lowercase() + &select,
         mu_s: mat.mu_static,
         mu_d: mat.mu_dynamic,
         d0_m,
@@ -107,6 +116,11 @@ fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> 
         rate,
     })
 }
+
+/// The paper's silo grains' restitution and Young's modulus (seed-scenes.md): runs with
+/// others are told apart in the table.
+const PAPER_RESTITUTION: f64 = 0.5;
+const PAPER_YOUNG_PA: f64 = 2.16e6;
 
 /// The paper's reported k range at C = 0.58 (seed-scenes.md, validation.md §7).
 const PAPER_K: (f64, f64) = (1.40, 1.54);

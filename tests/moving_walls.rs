@@ -140,3 +140,127 @@ fn a_grain_rolls_alike_in_a_meshed_and_an_analytic_rotating_drum() {
         assert!((m.0 - r.0).abs() < 1e-9 && (m.1 - r.1).abs() < 1e-6);
     }
 }
+
+/// The blade stress case: a flat blade 1 mm thick (35 mm long, 22 mm tall) turning at
+/// 250 rad/s (10 m/s at its tip) through a bed of 5 mm glass-like grains in a cylinder,
+/// from rest to full speed at once, for one revolution. Every step, each grain is placed
+/// in the blade's own frame: a grain over the blade's face (its centre within the face's
+/// extent) must stay on its side — a sign change of its distance to the mid-plane there
+/// would be a grain through the blade. The contacts must stay within the guard's 10% of
+/// a diameter (E = 5 GPa: Hertz's own peak overlap at 10 m/s is about 5% of d).
+#[test]
+fn no_grain_crosses_a_thin_blade_at_ten_metres_a_second() {
+    use mixdem::geometry::generate::cuboid;
+    let (d, half_t) = (0.005, 0.0005);
+    let (x0, x1, z0, z1) = (0.005, 0.040, 0.003, 0.025);
+    let (r_vessel, omega) = (0.05, 250.0);
+    let mut g = GrainSet::default();
+    let sp = 1.05 * d;
+    for k in 0..3 {
+        for j in -10..=10 {
+            for i in -10..=10 {
+                let p = Vec3::new(
+                    f64::from(i) * sp,
+                    f64::from(j) * sp,
+                    0.5 * d + f64::from(k) * sp,
+                );
+                let clear_of_blade = p.y.abs() > half_t + 0.6 * d || p.x < x0 - 0.6 * d;
+                if p.truncate().length() < r_vessel - 0.6 * d && clear_of_blade {
+                    g.push(0.5 * d, 0, 0, p, Vec3::ZERO);
+                }
+            }
+        }
+    }
+    let n = g.len();
+    let blade = Wall {
+        name: "blade".into(),
+        material: 1,
+        shape: WallShape::Mesh {
+            mesh: Arc::new(cuboid(
+                Vec3::new(x0, -half_t, z0),
+                Vec3::new(x1, half_t, z1),
+            )),
+            source: "blade".into(),
+        },
+        removed_at_s: None,
+        motion: Some(Motion::Rotation {
+            point: Vec3::ZERO,
+            axis: Vec3::Z,
+            omega_rad_s: omega,
+            start_s: 0.0,
+            ramp_s: 0.0,
+        }),
+    };
+    let vessel = Wall {
+        name: "vessel".into(),
+        material: 1,
+        shape: WallShape::Cylinder {
+            base: Vec3::ZERO,
+            axis: Vec3::Z,
+            radius_m: r_vessel,
+            height_m: 0.1,
+            bottom: true,
+            orifice_radius_m: 0.0,
+            orifice_opens_at_s: 0.0,
+            angular_velocity_rad_s: 0.0,
+        },
+        removed_at_s: None,
+        motion: None,
+    };
+    let mats = vec![
+        material("glass", 5e9, 0.3, 2500.0, 0.5, 0.5, 0.4),
+        material("steel", 2e11, 0.3, 7800.0, 0.5, 0.5, 0.4),
+    ];
+    let l = laws(
+        NormalLawKind::HertzMindlin,
+        TangentialLawKind::Mindlin,
+        true,
+    );
+    let mut m = model(
+        mats,
+        l,
+        g,
+        vec![blade.clone(), vessel],
+        Vec3::new(0.0, 0.0, -9.81),
+    );
+    m.control.expected_speed_m_s = blade.max_surface_speed() + 1.0;
+    let motion = blade.motion.unwrap();
+    for b in [BackendKind::Kernel, BackendKind::Rapier] {
+        let mut s = sim(&m, b, auto_dt(&m, 0.2), Some(2), None);
+        // over the face: Some(which side), and whether it touches the face
+        let side = |s: &mixdem::run::Simulation, i: usize| {
+            let p = motion.pose(s.state.time).to_own(s.state.x[i]);
+            let over = (x0..=x1).contains(&p.x) && (z0..=z1).contains(&p.z);
+            over.then_some((p.y > 0.0, p.y.abs() < half_t + 0.5 * d))
+        };
+        let mut last: Vec<Option<(bool, bool)>> = (0..n).map(|i| side(&s, i)).collect();
+        let (mut crossings, mut peak, mut touched) = (0, 0.0f64, 0usize);
+        let turn = std::f64::consts::TAU / omega;
+        while s.state.time < turn {
+            s.step();
+            peak = peak.max(s.stats().max_overlap_over_d);
+            let mut on_face = 0;
+            for (i, was) in last.iter_mut().enumerate() {
+                let now = side(&s, i);
+                if let (Some(a), Some(b)) = (*was, now) {
+                    crossings += usize::from(a.0 != b.0);
+                }
+                on_face += usize::from(now.is_some_and(|(_, touch)| touch));
+                *was = now;
+            }
+            touched = touched.max(on_face);
+        }
+        eprintln!(
+            "{}: {n} grains, {crossings} crossings, peak overlap {:.2}% of d, up to {touched} grains on the blade's faces at once",
+            b.name(),
+            100.0 * peak
+        );
+        assert_eq!(crossings, 0, "{}: grains went through the blade", b.name());
+        assert!(peak < 0.1, "{}: overlap {peak} of d", b.name());
+        assert!(
+            touched >= 10,
+            "{}: the blade met too few grains to test",
+            b.name()
+        );
+    }
+}

@@ -4,6 +4,8 @@
 #   compare/silo/run.sh peer    μ_s = μ_d = μ ∈ {0.05, 0.1, 0.5}, mixdem (kernel and Rapier)
 #                               and LIGGGHTS 3.8 (`mixdem export liggghts`) side by side
 #   compare/silo/run.sh paper   the source paper's (μ_d, μ_s) pairs, kernel
+#   compare/silo/run.sh sens    μ = 0.1 with e = 0.9 (SENS_E) and with E = 2.16e7 Pa (SENS_YOUNG):
+#                               which grain parameter moves k, kernel
 #   compare/silo/run.sh table   only the table and plot, from the runs already made
 # Each case: the three orifices D0 = 0.10, 0.12, 0.14 m (ORIFICES, radii in m, sets others).
 # One run takes 2–5 min on one core (Rapier: up to 9); JOBS (default 2) run at once. Run from the repository
@@ -15,8 +17,11 @@ dir=compare/silo
 jobs=${JOBS:-2}
 mkdir -p "$dir/cases" "$dir/runs"
 
-case_file() { # name mu_s mu_d orifice_radius
-  sed -e "s/MU_S/$2/g; s/MU_D/$3/g; s/R0/$4/" "$dir/silo_template.json" > "$dir/cases/$1.json"
+case_file() { # name mu_s mu_d orifice_radius [restitution [young_pa]]
+  sed -e "s/MU_S/$2/g; s/MU_D/$3/g; s/R0/$4/" \
+      -e "s/\"restitution\": 0.5/\"restitution\": ${5:-0.5}/g" \
+      -e "s/\"young_pa\": 2.16e6/\"young_pa\": ${6:-2.16e6}/g" \
+      "$dir/silo_template.json" > "$dir/cases/$1.json"
 }
 
 one() { # backend name
@@ -58,6 +63,18 @@ elif [ "$what" = paper ]; then
       n="paper_d${mu_d}_s${mu_s}_D$(printf '%.2f' "$(echo "2*$r0" | bc -l)")"
       case_file "$n" "$mu_s" "$mu_d" "$r0"
       list+=("kernel $n")
+    done
+  done
+elif [ "$what" = sens ]; then
+  for r0 in ${ORIFICES:-0.05 0.06 0.07}; do
+    d0=$(printf '%.2f' "$(echo "2*$r0" | bc -l)")
+    for e in ${SENS_E:-0.9}; do
+      case_file "sens_e${e}_mu0.1_D$d0" 0.1 0.1 "$r0" "$e"
+      list+=("kernel sens_e${e}_mu0.1_D$d0")
+    done
+    for y in ${SENS_YOUNG:-2.16e7}; do
+      case_file "sens_E${y}_mu0.1_D$d0" 0.1 0.1 "$r0" 0.5 "$y"
+      list+=("kernel sens_E${y}_mu0.1_D$d0")
     done
   done
 fi

@@ -49,13 +49,15 @@ pub fn finish(
     }
 }
 
-/// `mixdem validate`: the table on stdout, validation.csv in `out`; exit 5 on a failure.
+/// `mixdem validate` (`silo`: with the silo case; no `backends`: both): the table on
+/// stdout, validation.csv in `out`; exit 5 on a failure.
 pub fn validate(
     quick: bool,
+    silo: bool,
     backends: &[BackendKind],
     out: &std::path::Path,
 ) -> anyhow::Result<ExitCode> {
-    let rows = validate::suite(quick, backends, |c| {
+    let progress = |c: &validate::Check| {
         eprintln!(
             "{} {} {}: {}",
             c.case,
@@ -63,7 +65,13 @@ pub fn validate(
             c.quantity,
             if c.pass() { "pass" } else { "FAIL" }
         )
-    });
+    };
+    let both = [BackendKind::Kernel, BackendKind::Rapier];
+    let backends = if backends.is_empty() { &both } else { backends };
+    let mut rows = validate::suite(quick, backends, progress);
+    if silo {
+        rows.extend(validate::silo_suite(backends, progress));
+    }
     print!("{}", validate::table(&rows));
     validate::write_csv(&rows, out)?;
     validate::write_png(&rows, out)?;

@@ -140,6 +140,9 @@ enum Command {
         /// Fewer points per curve (what `cargo test` runs).
         #[arg(long)]
         quick: bool,
+        /// Also the silo case (3 silo runs per backend: minutes each).
+        #[arg(long)]
+        silo: bool,
         /// Backends to validate (default: kernel and rapier).
         #[arg(long, value_enum, value_delimiter = ',')]
         backend: Vec<BackendArg>,
@@ -451,15 +454,12 @@ fn real_main() -> anyhow::Result<ExitCode> {
         }
         Command::Validate {
             quick,
+            silo,
             backend,
             out,
         } => {
-            let backends = if backend.is_empty() {
-                vec![BackendKind::Kernel, BackendKind::Rapier]
-            } else {
-                backend.into_iter().map(Into::into).collect()
-            };
-            commands::validate(quick, &backends, &out)
+            let backends: Vec<BackendKind> = backend.into_iter().map(Into::into).collect();
+            commands::validate(quick, silo, &backends, &out)
         }
         Command::Beverloo {
             runs,

@@ -9,4 +9,5 @@ pub mod chung_ooi;
 pub mod drum;
 pub mod gas;
 pub mod repose;
+pub mod silo;
 pub mod validate;

@@ -37,8 +37,9 @@
 //!   measured values (in flight: 2.4% at 1e-3, 4.2% at 1e-2, 16% at 0.1, 27% at 0.3, 37% at
 //!   0.6, 6.6% at 3).
 //!
-//! Silo discharge is checked by its own sweep (`compare/silo/run.sh`, `mixdem beverloo`):
-//! one run of it takes minutes.
+//! - silo discharge (with `--silo` only: one run takes minutes; `silo.rs`): the paper's
+//!   silo at μ = 0.1 and D0 = 0.10, 0.12, 0.14 m against LIGGGHTS 3.8 on the same case,
+//!   each W within 5% and k (C = 0.58) within 0.1. The full sweeps are `compare/silo/`.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -492,6 +493,45 @@ fn drum(b: BackendKind, add: &mut impl FnMut(Check)) {
         0.0,
         Tolerance::AtLeast(0.9),
     ));
+}
+
+/// The silo case (see `silo.rs`) on `backends`.
+pub fn silo_suite(backends: &[BackendKind], mut progress: impl FnMut(&Check)) -> Vec<Check> {
+    use super::silo::{LIGGGHTS_K, LIGGGHTS_W, discharge, k_of};
+    let mut out = Vec::new();
+    for &b in backends {
+        let mut runs = Vec::new();
+        let (mut rho, mut d) = (0.0, 0.0);
+        for (d0, w_ref) in LIGGGHTS_W {
+            let (rate, r, dm) = discharge(d0, b);
+            (rho, d) = (r, dm);
+            runs.push((d0, rate.w_kg_s));
+            let case = format!("silo mu=0.1 D0={d0}");
+            let c = check(
+                &case,
+                b,
+                "W_kg_s",
+                rate.w_kg_s,
+                w_ref,
+                Tolerance::Relative(0.05),
+            );
+            progress(&c);
+            out.push(c);
+        }
+        // k within 0.1 of LIGGGHTS' (as a relative tolerance on its value)
+        let tol = Tolerance::Relative(0.1 / LIGGGHTS_K);
+        let c = check(
+            "silo mu=0.1 Beverloo",
+            b,
+            "k_C0.58",
+            k_of(&runs, rho, d),
+            LIGGGHTS_K,
+            tol,
+        );
+        progress(&c);
+        out.push(c);
+    }
+    out
 }
 
 /// Write `validation.csv` into `dir`.

@@ -240,12 +240,15 @@ pub fn beverloo(
             k_fit[i] = k;
             free[i] = ck;
         }
+        let both_free = if idx.len() < 2 {
+            "C and k both free need two orifices".to_string()
+        } else {
+            format!("C = {:.3}, k = {:.3} both free", ck.0, ck.1)
+        };
         let _ = writeln!(
             fits,
-            "{backend:8} mu_d={mu_d} mu_s={mu_s}: {} orifices, k = {k:.3} at C = {C_PAPER}; C = {:.3}, k = {:.3} both free",
+            "{backend:8} mu_d={mu_d} mu_s={mu_s}: {} orifices, k = {k:.3} at C = {C_PAPER}; {both_free}",
             idx.len(),
-            ck.0,
-            ck.1
         );
     }
     println!(

@@ -264,3 +264,38 @@ fn no_grain_crosses_a_thin_blade_at_ten_metres_a_second() {
         );
     }
 }
+
+/// A scenario's `motion` reaches the model: rpm in rad/s, the ramp and start, and the
+/// wall's surface speed in the default expected speed.
+#[test]
+fn a_scenario_motion_loads_with_its_speed() {
+    let text = r#"{
+      "version": 1,
+      "materials": [{"name": "glass", "young_pa": 1e7, "poisson": 0.3, "density_kg_m3": 2500,
+                     "restitution": 0.5, "mu_static": 0.5}],
+      "grains": [{"fill": {"box": {"min_m": [-0.02, -0.02, -0.02], "max_m": [0.02, 0.02, 0.02]}},
+                  "size": {"mono": {"diameter_m": 0.01}}, "material": "glass"}],
+      "walls": [{"name": "drum", "material": "glass",
+                 "cylinder": {"base_m": [0, -0.05, 0], "axis": [0, 1, 0], "radius_m": 0.1,
+                              "height_m": 0.1},
+                 "motion": {"rotation": {"point_m": [0, 0, 0], "axis": [0, 1, 0], "rpm": 600,
+                                         "ramp_s": 0.5, "start_s": 0.1}}}],
+      "run": {"duration_s": 0.01}
+    }"#;
+    let m = mixdem::scenario::load_str(text, std::path::Path::new("inline.json")).unwrap();
+    let Some(Motion::Rotation {
+        omega_rad_s,
+        ramp_s,
+        start_s,
+        ..
+    }) = m.walls[0].motion
+    else {
+        panic!("no rotation: {:?}", m.walls[0].motion);
+    };
+    assert!((omega_rad_s - 20.0 * std::f64::consts::PI).abs() < 1e-12);
+    assert_eq!((ramp_s, start_s), (0.5, 0.1));
+    // the wall's rim moves at ω R = 6.28 m/s, faster than any fall in this scene
+    let rim = omega_rad_s * 0.1;
+    assert!(m.control.expected_speed_m_s >= rim);
+    assert!(m.control.expected_speed_m_s < rim + 1.0);
+}

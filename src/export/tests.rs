@@ -183,26 +183,31 @@ fn export_writes_input_data_and_dump_folder() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The silo of the cylinder tests: a flat bottom with an orifice opening at `opens_at_s`.
+fn silo_wall(opens_at_s: f64) -> Wall {
+    Wall {
+        removed_at_s: None,
+        motion: None,
+        name: "silo".into(),
+        material: 1,
+        shape: WallShape::Cylinder {
+            base: Vec3::new(0.012, 0.012, 0.0),
+            axis: Vec3::Z,
+            radius_m: 0.05,
+            height_m: 0.2,
+            bottom: true,
+            orifice_radius_m: 0.01,
+            orifice_opens_at_s: opens_at_s,
+            angular_velocity_rad_s: 0.0,
+        },
+    }
+}
+
 #[test]
 fn cylinders_and_meshes() {
     let mut m = box_model(2, 1, 0.01);
     m.walls = vec![
-        Wall {
-            removed_at_s: None,
-            motion: None,
-            name: "silo".into(),
-            material: 1,
-            shape: WallShape::Cylinder {
-                base: Vec3::new(0.012, 0.012, 0.0),
-                axis: Vec3::Z,
-                radius_m: 0.05,
-                height_m: 0.2,
-                bottom: true,
-                orifice_radius_m: 0.01,
-                orifice_opens_at_s: 0.0,
-                angular_velocity_rad_s: 0.0,
-            },
-        },
+        silo_wall(0.0),
         Wall {
             removed_at_s: None,
             motion: None,
@@ -391,22 +396,7 @@ fn unsupported_models_are_refused_with_the_reason() {
 fn gates_removed_walls_and_the_sink() {
     let mut m = box_model(2, 1, 0.01);
     m.walls = vec![
-        Wall {
-            removed_at_s: None,
-            motion: None,
-            name: "silo".into(),
-            material: 1,
-            shape: WallShape::Cylinder {
-                base: Vec3::new(0.012, 0.012, 0.0),
-                axis: Vec3::Z,
-                radius_m: 0.05,
-                height_m: 0.2,
-                bottom: true,
-                orifice_radius_m: 0.01,
-                orifice_opens_at_s: 2.5e-4,
-                angular_velocity_rad_s: 0.0,
-            },
-        },
+        silo_wall(2.5e-4),
         plane("lid", Vec3::new(0.0, 0.0, 0.15), -Vec3::Z, 1),
     ];
     m.walls[1].removed_at_s = Some(5e-4);

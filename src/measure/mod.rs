@@ -1,7 +1,8 @@
-//! Measures computed from a grain configuration alone (positions and radii), so that any
+//! Measures computed from a grain configuration alone (positions, radii, labels), so that any
 //! backend — or another kernel's output — is measured the same way.
 
 pub mod beverloo;
 mod bulk;
+pub mod mixing;
 
 pub use bulk::{BulkRegion, coordination, packing_fraction};

@@ -11,3 +11,4 @@ pub mod gas;
 pub mod repose;
 pub mod silo;
 pub mod validate;
+pub mod validate_report;

@@ -110,6 +110,19 @@ impl GrainState {
         }
     }
 
+    /// Remove every present grain whose centre is below `z` (m), a sink; returns the mass
+    /// removed (kg).
+    pub fn remove_below(&mut self, z: f64) -> f64 {
+        let mut mass = 0.0;
+        for i in 0..self.len() {
+            if self.present(i) && self.x[i].z < z {
+                self.remove(i);
+                mass += self.mass[i];
+            }
+        }
+        mass
+    }
+
     /// The indices of the grains present.
     pub fn present_grains(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.len()).filter(|&i| self.present(i))

@@ -163,11 +163,7 @@ pub fn pour(
         for _ in 0..10 {
             s.step();
         }
-        for i in 0..s.state.len() {
-            if s.state.present(i) && s.state.x[i].z < sink_z {
-                s.state.remove(i);
-            }
-        }
+        s.state.remove_below(sink_z);
         if s.state.time >= next_look {
             next_look += 0.05;
             let heap = measure(&s.state);

@@ -52,16 +52,20 @@ pub fn discharge(d0_m: f64, backend: BackendKind) -> (beverloo::Rate, f64, f64) 
     while s.state.time < ctl.duration_s {
         for _ in 0..every.div_ceil(10) {
             s.advance(10, None);
-            for i in 0..s.state.len() {
-                if s.state.present(i) && s.state.x[i].z < sink {
-                    s.state.remove(i);
-                    removed_kg += s.state.mass[i];
-                }
-            }
+            removed_kg += s.state.remove_below(sink);
         }
         curve.push((s.state.time, removed_kg));
     }
-    let opens = 1.0;
+    let opens = m
+        .walls
+        .iter()
+        .find_map(|w| match w.shape {
+            crate::model::WallShape::Cylinder {
+                orifice_opens_at_s, ..
+            } => Some(orifice_opens_at_s),
+            _ => None,
+        })
+        .expect("the template's silo is a cylinder");
     let rate = beverloo::steady_rate(&curve, opens + 0.3, ctl.duration_s)
         .expect("outputs every 0.02 s over 0.9 s");
     let g = &m.grains;

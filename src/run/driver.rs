@@ -228,11 +228,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     };
     let sink = |s: &mut crate::dynamics::GrainState| {
         if let Some(z) = model.control.sink_below_z_m {
-            for i in 0..s.len() {
-                if s.present(i) && s.x[i].z < z {
-                    s.remove(i);
-                }
-            }
+            s.remove_below(z);
         }
     };
     // grains below a sink leave every SINK_EVERY_STEPS steps: a stream falling on from an

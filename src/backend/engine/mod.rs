@@ -370,13 +370,13 @@ fn rebuild<S: Search>(
     s: &GrainState,
     time: f64,
 ) {
-    if walls.iter().any(|w| w.moving.is_some()) {
-        let mut poses = Vec::new();
-        poses_at(walls, time, &mut poses);
+    let mut poses = Vec::new();
+    poses_at(walls, time, &mut poses);
+    if !poses.is_empty() {
         search.place_walls(&poses);
     }
     list.rebuild(s, search);
-    near.rebuild(walls, search, s, list.skin, time);
+    near.rebuild(walls, &poses, search, s, list.skin, time);
 }
 
 fn zero(v: &mut [Vec3]) {

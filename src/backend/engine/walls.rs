@@ -144,11 +144,12 @@ impl NearWalls {
         self.ref_time
     }
 
-    /// Rebuild for the current positions (at `time`), carrying the histories of grains
-    /// that stay near.
+    /// Rebuild for the current positions (at `time`, the walls at `poses` from
+    /// [`poses_at`]), carrying the histories of grains that stay near.
     pub fn rebuild<S: Search>(
         &mut self,
         walls: &[EngineWall],
+        poses: &[Pose],
         search: &S,
         s: &GrainState,
         skin: f64,
@@ -158,8 +159,6 @@ impl NearWalls {
         if walls.is_empty() {
             return;
         }
-        let mut poses = Vec::new();
-        poses_at(walls, time, &mut poses);
         let old_grains = std::mem::take(&mut self.grains);
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();
@@ -180,7 +179,7 @@ impl NearWalls {
                     }
                     let (x, reach) = (s.x[i], s.radius[i] + skin);
                     for (w, wall) in walls.iter().enumerate() {
-                        let c = pose_of(&poses, w).to_own(x);
+                        let c = pose_of(poses, w).to_own(x);
                         let close = match &wall.geom {
                             WallGeom::Plane { point, normal } => (c - *point).dot(*normal) < reach,
                             WallGeom::Cylinder(cyl) => {

@@ -88,3 +88,43 @@ pub fn validate(
         ExitCode::from(5)
     })
 }
+
+/// `mixdem compare`: the backends against each other, or one against another kernel's
+/// frames in `against` (`external`: its looser tolerances); exit 4 if they disagree.
+pub fn compare(
+    model: &mixdem::model::Model,
+    path: &std::path::Path,
+    out_dir: std::path::PathBuf,
+    against: Option<std::path::PathBuf>,
+    external: bool,
+    (duration, backend, threads): (Option<f64>, BackendKind, Option<usize>),
+) -> anyhow::Result<ExitCode> {
+    use mixdem::compare;
+    let tol = if external {
+        compare::Tolerances::against_external()
+    } else {
+        compare::Tolerances::default()
+    };
+    let result = match &against {
+        None => compare::compare_backends(model, duration, tol, threads),
+        Some(dir) => {
+            let frames = compare::external::load_frames(dir)?;
+            compare::compare_external(model, duration, tol, backend, threads, &frames)
+        }
+    };
+    let report = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            return Ok(ExitCode::from(2));
+        }
+    };
+    compare::write_report(&report, &out_dir).context("writing the comparison")?;
+    compare::write_png(&report, &out_dir).context("writing compare.png")?;
+    println!("{}\n  outputs in {}", report.verdict(), out_dir.display());
+    Ok(if report.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(4)
+    })
+}

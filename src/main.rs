@@ -9,9 +9,10 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand, ValueEnum};
 use mixdem::run::{self, BackendKind, RunError, RunOptions};
-use mixdem::{compare, scenario};
+use mixdem::scenario;
 
 mod commands;
+mod mesh_cmd;
 mod silo;
 use commands::finish;
 
@@ -128,6 +129,18 @@ enum Command {
         /// --backend against its dumps.
         #[arg(long, conflicts_with = "against")]
         liggghts: bool,
+    },
+    /// Write a generated mixer mesh as STL (one file per part: NAME_vessel.stl,
+    /// NAME_impeller.stl when there are two). Without KIND, list the kinds and parameters.
+    Mesh {
+        /// drum, mill, double_cone, v_blender, tote, flat_blade, ribbon or silo.
+        kind: Option<String>,
+        /// The STL file to write (e.g. assets/drum.stl).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Parameters as --name value (e.g. --radius_m 0.1); `mixdem mesh` lists them.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        params: Vec<String>,
     },
     /// Write an equivalent input for another DEM code.
     Export {
@@ -281,52 +294,26 @@ fn real_main() -> anyhow::Result<ExitCode> {
             let Some(model) = load(&path) else {
                 return Ok(ExitCode::from(2));
             };
-            let tol = if liggghts || against.is_some() {
-                compare::Tolerances::against_external()
-            } else {
-                compare::Tolerances::default()
-            };
-            let out_dir =
-                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)));
-            let against = if liggghts {
-                Some(run_liggghts(&model, duration, &out_dir.join("liggghts"))?)
-            } else {
-                against
-            };
-            let result = match &against {
-                None => compare::compare_backends(&model, duration, tol, threads),
-                Some(dir) => {
-                    let frames = compare::external::load_frames(dir)?;
-                    compare::compare_external(
-                        &model,
-                        duration,
-                        tol,
-                        backend.into(),
-                        threads,
-                        &frames,
-                    )
+            let against = match (liggghts, against) {
+                (true, _) => {
+                    let out_dir = compare_dir(&out, &model);
+                    Some(run_liggghts(&model, duration, &out_dir.join("liggghts"))?)
                 }
+                (false, a) => a,
             };
-            let report = match result {
-                Ok(r) => r,
-                Err(e) => {
-                    eprintln!("error: {}: {e}", path.display());
-                    return Ok(ExitCode::from(2));
-                }
-            };
-            compare::write_report(&report, &out_dir).context("writing the comparison")?;
-            compare::write_png(&report, &out_dir).context("writing compare.png")?;
-            println!(
-                "{}
-  outputs in {}",
-                report.verdict(),
-                out_dir.display()
-            );
-            Ok(if report.pass {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(4)
-            })
+            let external = liggghts || against.is_some();
+            let args = (duration, backend.into(), threads);
+            commands::compare(
+                &model,
+                &path,
+                compare_dir(&out, &model),
+                against,
+                external,
+                args,
+            )
+        }
+        Command::Mesh { kind, out, params } => {
+            mesh_cmd::mesh(kind.as_deref(), out.as_deref(), &params)
         }
         Command::Export {
             to:
@@ -593,6 +580,11 @@ fn run_liggghts(
 }
 
 /// Load and validate a scenario; on bad input print the error (exit code 2 follows).
+fn compare_dir(out: &Option<PathBuf>, model: &mixdem::model::Model) -> PathBuf {
+    out.clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)))
+}
+
 fn load(path: &std::path::Path) -> Option<mixdem::model::Model> {
     scenario::load_path(path)
         .map_err(|e| eprintln!("error: {e}"))

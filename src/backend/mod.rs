@@ -8,6 +8,7 @@ pub mod rapier;
 
 use std::sync::Arc;
 
+use crate::dynamics::ledger::Ledger;
 use crate::dynamics::{GrainState, Interactions, VelocityVerlet};
 pub use engine::{Histories, StopTest};
 
@@ -34,6 +35,10 @@ pub trait Backend: Send {
 
     /// Every contact history and the evaluation counter, for a checkpoint.
     fn histories(&self) -> Histories;
+
+    /// The energy ledger since the start of the run: the energy contacts took from the
+    /// grains' motion, and each wall's impulse, angular impulse and work.
+    fn ledger(&self) -> Ledger;
 
     /// Take up `h` (from [`Self::histories`]) at the state `s` it was saved with, so the
     /// run goes on as if it had not stopped.

@@ -109,6 +109,7 @@ pub fn bed_model() -> Model {
             write_particles: false,
             seed: 1,
         },
+        measures: Default::default(),
     }
 }
 

@@ -6,6 +6,7 @@
 //! which the engine calls from many threads with each contact's own history.
 
 use super::GrainState;
+use super::ledger::{Loss, LossSum};
 use crate::contact::{ContactOutput, ContactState, Kinematics, PairGeometry, PairLaw, PairTable};
 use crate::math::Vec3;
 
@@ -22,6 +23,9 @@ pub struct StepStats {
     /// contacts). Of equal overlaps the smaller pair, so the result does not depend on
     /// the order of evaluation.
     pub deepest: Option<[u32; 2]>,
+    /// Energy the contacts took from the grains' motion in this step (`ledger`); zero
+    /// for an evaluation that is not integrated across a step (the initial one).
+    pub loss: LossSum,
 }
 
 /// The second member of [`StepStats::deepest`] when the contact is with a wall.
@@ -33,6 +37,7 @@ impl StepStats {
         let mut m = StepStats {
             grain_contacts: self.grain_contacts + o.grain_contacts,
             wall_contacts: self.wall_contacts + o.wall_contacts,
+            loss: self.loss.merge(o.loss),
             ..self
         };
         if let Some(pair) = o.deepest {
@@ -66,6 +71,9 @@ pub struct WallContact {
     pub overlap: f64,
     /// Wall velocity at the contact point (m/s).
     pub wall_velocity: Vec3,
+    /// Wall angular velocity (rad/s): the rolling resistance acts on the grain's spin
+    /// relative to it.
+    pub wall_spin: Vec3,
 }
 
 /// A touching grain pair, ready for its law.
@@ -95,6 +103,8 @@ pub struct PairForces {
     pub torque_j: Vec3,
     /// Impulse correction on i (N s); j gets the opposite.
     pub impulse_i: Vec3,
+    /// The power the contact takes from the pair's motion (W).
+    pub loss: Loss,
 }
 
 /// What a wall contact does to its grain.
@@ -106,6 +116,8 @@ pub struct GrainForces {
     pub torque: Vec3,
     /// Impulse correction (N s).
     pub impulse: Vec3,
+    /// The power the contact takes from the grain's and the wall's motion (W).
+    pub loss: Loss,
 }
 
 /// The contact of grains i and j, if they overlap.
@@ -215,6 +227,7 @@ pub fn evaluate_pair(
         torque_i: (c.arms.0 * n).cross(out.ft) + out.m_roll,
         torque_j: (c.arms.1 * n).cross(out.ft) - out.m_roll,
         impulse_i: -dj * n,
+        loss: Loss::of(&out, &c.kin, dj, dt),
     }
 }
 
@@ -233,6 +246,7 @@ pub struct WallPair {
 #[inline]
 pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallPair {
     let (n, overlap, wall_velocity) = (c.normal, c.overlap, c.wall_velocity);
+    let w_rel = s.w_pred[i] - c.wall_spin;
     let r = s.radius[i];
     let a = r - overlap;
     let v_rel = s.v_pred[i] + s.w_pred[i].cross(a * n) - wall_velocity;
@@ -244,8 +258,8 @@ pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallP
         normal: n,
         v_t: v_rel - vn * n,
         dxi_t: (v_half - v_half.dot(n) * n) * dt,
-        w_rel: s.w_pred[i],
-        dtheta: s.w[i] * dt,
+        w_rel,
+        dtheta: (s.w[i] - c.wall_spin) * dt,
         grain_speed_sq: s.v_pred[i].length_squared(),
     };
     let m = s.mass[i];
@@ -276,6 +290,7 @@ pub fn evaluate_wall(
         force: out.force_on_i(n),
         torque: (c.arm * n).cross(out.ft) + out.m_roll,
         impulse: -dj * n,
+        loss: Loss::of(&out, &c.kin, dj, dt),
     }
 }
 

@@ -3,6 +3,7 @@
 
 pub mod integrator;
 pub mod interact;
+pub mod ledger;
 pub mod state;
 pub mod timestep;
 

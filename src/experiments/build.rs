@@ -89,6 +89,7 @@ pub fn model(
             write_particles: false,
             seed: 1,
         },
+        measures: Default::default(),
     }
 }
 

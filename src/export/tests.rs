@@ -105,6 +105,7 @@ pub(super) fn box_model(n: usize, layers: usize, d: f64) -> Model {
         grains,
         walls,
         control,
+        measures: Default::default(),
     }
 }
 

@@ -5,5 +5,7 @@ pub mod generate;
 pub mod mesh;
 pub mod mesh_contact;
 pub mod mesh_io;
+pub mod mixers;
+pub mod shapes;
 pub mod triangle;
 pub mod walls;

@@ -3,6 +3,8 @@
 
 pub mod beverloo;
 mod bulk;
+pub mod dispersion;
+pub mod drum;
 pub mod mixing;
 
 pub use bulk::{BulkRegion, coordination, packing_fraction};

@@ -6,11 +6,13 @@
 
 mod grains;
 mod laws;
+mod measures;
 mod motion;
 mod walls;
 
 pub use grains::{GrainSet, Species};
 pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
+pub use measures::{Coloring, Measures, MixingSpec, Snapshots, Tracer, VesselAxis, View};
 pub use motion::{Motion, Pose};
 pub use walls::{Wall, WallShape};
 
@@ -110,6 +112,8 @@ pub struct Model {
     pub walls: Vec<Wall>,
     /// Duration, dt, outputs.
     pub control: RunControl,
+    /// Mixing, dispersion and drum measures, pictures, ParaView files.
+    pub measures: Measures,
 }
 
 impl Model {

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use crate::geometry::mesh::TriMeshData;
 use crate::math::Vec3;
+use crate::model::Motion;
 
 /// The shape of a wall.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -65,6 +66,26 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// The fixed point the wall's torque is taken about (m): its rotation's point, else a
+    /// cylinder's base, else the origin.
+    pub fn reference_point(&self) -> Vec3 {
+        match (&self.motion, &self.shape) {
+            (Some(Motion::Rotation { point, .. }), _) => *point,
+            (_, WallShape::Cylinder { base, .. }) => *base,
+            _ => Vec3::ZERO,
+        }
+    }
+
+    /// The axis (unit) the wall's torque is reported about: its rotation's axis, else a
+    /// cylinder's axis; None otherwise.
+    pub fn torque_axis(&self) -> Option<Vec3> {
+        match (&self.motion, &self.shape) {
+            (Some(Motion::Rotation { axis, .. }), _) => Some(*axis),
+            (_, WallShape::Cylinder { axis, .. }) => Some(*axis),
+            _ => None,
+        }
+    }
+
     /// Farthest distance (m) of the wall's shape from its rotation's axis (0 without a
     /// rotation; infinite for a plane, which only translates or oscillates).
     pub fn motion_reach(&self) -> f64 {

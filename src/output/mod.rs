@@ -7,9 +7,13 @@ mod atomic;
 mod background;
 mod particles;
 pub mod plot;
+pub mod render;
 mod summary;
+mod table;
+pub mod vtk;
 
 pub use atomic::{OutputError, write_atomic};
 pub use background::BackgroundWriter;
 pub use particles::{particles_csv, write_particles};
 pub use summary::{SummaryRow, SummaryWriter};
+pub use table::Table;

@@ -1,10 +1,8 @@
 //! The summary table `summary.csv`: one row per output interval, flushed as written.
 
-use std::fs::File;
-use std::io::{BufWriter, Seek, SeekFrom, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use super::OutputError;
+use super::{OutputError, Table};
 
 /// One row of the summary table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -35,63 +33,32 @@ pub struct SummaryRow {
     pub removed_kg: f64,
 }
 
-const HEADER: &str = "t_s,step,ke_trans_J,ke_rot_J,pe_grav_J,contacts,wall_contacts,max_overlap_over_d,coordination,max_speed_m_s,removed,removed_kg\n";
+const HEADER: &str = "t_s,step,ke_trans_J,ke_rot_J,pe_grav_J,contacts,wall_contacts,max_overlap_over_d,coordination,max_speed_m_s,removed,removed_kg";
 
 /// Appends rows to `summary.csv`.
-pub struct SummaryWriter {
-    path: PathBuf,
-    out: BufWriter<File>,
-    len: u64,
-}
+pub struct SummaryWriter(Table);
 
 impl SummaryWriter {
     /// Create the file (replacing an old one) and write the header.
     pub fn create(path: &Path) -> Result<Self, OutputError> {
-        let f = File::create(path).map_err(|e| OutputError::new(path, e))?;
-        let mut w = SummaryWriter {
-            path: path.to_path_buf(),
-            out: BufWriter::new(f),
-            len: 0,
-        };
-        w.write_raw(HEADER)?;
-        Ok(w)
+        Table::create(path, HEADER).map(SummaryWriter)
     }
 
     /// Go on with the file of a stopped run: keep its first `bytes` bytes (the rows up to
     /// its checkpoint), drop the rest, and append from there.
     pub fn resume(path: &Path, bytes: u64) -> Result<Self, OutputError> {
-        let err = |e| OutputError::new(path, e);
-        let f = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(path)
-            .map_err(err)?;
-        let len = f.metadata().map_err(err)?.len();
-        if len < bytes {
-            let short = std::io::Error::other(format!(
-                "it has {len} bytes, fewer than the {bytes} its checkpoint saw"
-            ));
-            return Err(err(short));
-        }
-        f.set_len(bytes).map_err(err)?;
-        let mut out = BufWriter::new(f);
-        out.seek(SeekFrom::End(0)).map_err(err)?;
-        Ok(SummaryWriter {
-            path: path.to_path_buf(),
-            out,
-            len: bytes,
-        })
+        Table::resume(path, bytes).map(SummaryWriter)
     }
 
     /// Bytes written so far (the header included).
     pub fn bytes(&self) -> u64 {
-        self.len
+        self.0.bytes()
     }
 
     /// Append one row and flush it.
     pub fn write(&mut self, r: &SummaryRow) -> Result<(), OutputError> {
         let line = format!(
-            "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{},{:e}\n",
+            "{:e},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{},{:e}",
             r.t_s,
             r.step,
             r.ke_trans_j,
@@ -105,15 +72,6 @@ impl SummaryWriter {
             r.removed,
             r.removed_kg
         );
-        self.write_raw(&line)
-    }
-
-    fn write_raw(&mut self, s: &str) -> Result<(), OutputError> {
-        self.out
-            .write_all(s.as_bytes())
-            .and_then(|_| self.out.flush())
-            .map_err(|e| OutputError::new(&self.path, e))?;
-        self.len += s.len() as u64;
-        Ok(())
+        self.0.line(&line)
     }
 }

@@ -20,6 +20,7 @@ use crate::dynamics::{GrainState, StepStats};
 
 use super::BackendKind;
 use super::guard::EnergyWatch;
+use super::observe::ObserverState;
 
 /// The checkpoint's file name in a run folder.
 pub const FILE: &str = "checkpoint.bin";
@@ -27,7 +28,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// The run's settings that a resumed run keeps.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -80,6 +81,8 @@ pub struct Checkpoint {
     pub histories: Histories,
     /// The stability guard's energy reference, from the run's start.
     pub energy: EnergyWatch,
+    /// Where the measures stood.
+    pub observers: ObserverState,
 }
 
 /// Why a checkpoint could not be read or used.

@@ -7,6 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::checkpoint::{self, Checkpoint, CheckpointError};
 use super::guard::{self, Instability};
+use super::observe::Observers;
 use super::timestep::{self, TimeStep, UnstableTimeStep};
 use super::{Needs, Simulation};
 use crate::backend::Backend;
@@ -75,6 +76,9 @@ pub enum RunError {
     /// A checkpoint does not fit.
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
+    /// A plot could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::output::plot::PlotError),
 }
 
 /// How a run ended.
@@ -96,6 +100,9 @@ pub struct RunReport {
     pub ke_peak_j: f64,
     /// Final total kinetic energy (J).
     pub ke_final_j: f64,
+    /// The first output time from which Lacey's index stayed at or above the scenario's
+    /// threshold (s); None if it was below at the end.
+    pub mixing_time_s: Option<f64>,
 }
 
 /// The backend of `kind` for `model`.
@@ -188,7 +195,8 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let summary_path = dir.join("summary.csv");
     let resumed = start.is_some();
     let mut watch = guard::EnergyWatch::new(&sim.state, model.gravity);
-    let (mut summary, mut at) = match start {
+    let ref_time = model.control.settle_s;
+    let (mut summary, mut at, mut obs) = match start {
         None => (
             SummaryWriter::create(&summary_path)?,
             checkpoint::Outputs {
@@ -197,12 +205,18 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
                 ke_peak_j: 0.0,
                 ke_now_j: 0.0,
             },
+            Observers::new(model, dir, None, ref_time, total)?,
         ),
-        Some(ck) => {
+        Some(mut ck) => {
             let at = ck.outputs;
             watch = ck.energy;
+            let obs_state = std::mem::take(&mut ck.observers);
             restore(&mut sim, ck, &settings, model)?;
-            (SummaryWriter::resume(&summary_path, at.summary_bytes)?, at)
+            (
+                SummaryWriter::resume(&summary_path, at.summary_bytes)?,
+                at,
+                Observers::new(model, dir, Some(obs_state), ref_time, total)?,
+            )
         }
     };
     let bar = progress_bar(opts.progress, steps);
@@ -210,10 +224,12 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let mut writer = BackgroundWriter::new();
     let mut output = |sim: &Simulation,
                       at: &mut checkpoint::Outputs,
-                      writer: &mut BackgroundWriter|
+                      writer: &mut BackgroundWriter,
+                      obs: &mut Observers<'_>|
      -> Result<(), OutputError> {
         let row = summary_row(sim, model);
         summary.write(&row)?;
+        obs.output(sim, dt.dt_s, writer)?;
         if model.control.write_particles {
             writer.write(
                 dir.join("particles").join(format!("{:06}.csv", at.frames)),
@@ -236,12 +252,13 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let sink_every = model.control.sink_below_z_m.map(|_| SINK_EVERY_STEPS);
     if !resumed {
         sink(&mut sim.state);
-        output(&sim, &mut at, &mut writer)?;
+        output(&sim, &mut at, &mut writer, &mut obs)?;
     }
     // the checkpoint goes through the writer's queue after the frames before it: once it
     // is on disk, so are they
-    let save = |sim: &Simulation, at: checkpoint::Outputs, name: &str| {
+    let save = |sim: &Simulation, at: checkpoint::Outputs, obs: &Observers<'_>, name: &str| {
         let ck = Checkpoint {
+            observers: obs.state.clone(),
             mixdem_version: env!("CARGO_PKG_VERSION").into(),
             settings: settings.clone(),
             outputs: at,
@@ -278,18 +295,18 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
                 no_work,
             ) {
                 instability = Some(bad);
-                let (path, bytes) = save(sim, at, checkpoint::UNSTABLE_FILE);
+                let (path, bytes) = save(sim, at, &obs, checkpoint::UNSTABLE_FILE);
                 writer.write(path, bytes)?;
                 break;
             }
             if n % every == 0 || n == steps {
                 sink(&mut sim.state);
-                output(sim, &mut at, &mut writer)?;
+                output(sim, &mut at, &mut writer, &mut obs)?;
                 bar.set_position(n);
                 bar.set_message(format!("t = {:.4} s", sim.state.time));
             }
             if ck_every.is_some_and(|c| n % c == 0) && n < steps {
-                let (path, bytes) = save(sim, at, checkpoint::FILE);
+                let (path, bytes) = save(sim, at, &obs, checkpoint::FILE);
                 writer.write(path, bytes)?;
             }
         }
@@ -297,6 +314,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     })?;
     bar.finish_and_clear();
     writer.finish()?;
+    obs.plots()?;
     let report = RunReport {
         status: if instability.is_some() {
             "unstable"
@@ -310,6 +328,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
         dt: dt.clone(),
         ke_peak_j: at.ke_peak_j,
         ke_final_j: at.ke_now_j,
+        mixing_time_s: obs.mixing_time(),
     };
     write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)

@@ -4,6 +4,8 @@ pub mod checkpoint;
 pub mod driver;
 pub mod guard;
 pub mod needs;
+pub mod observe;
+mod observe_plots;
 pub mod simulation;
 pub mod timestep;
 

@@ -18,9 +18,10 @@ pub use super::file_grains::{
     GrainSourceSpec, RegionSpec, SizeSpec,
 };
 pub use super::file_laws::{FrictionSpec, NormalLawSpec, RollingLawSpec, TangentialLawSpec};
+pub use super::file_measures::MeasuresSpec;
 pub use super::file_walls::{
-    BoxWallSpec, CylinderWallSpec, MeshWallSpec, MotionSpec, OscillationMotionSpec, PlaneWallSpec,
-    RotationMotionSpec, RotationSpec, TranslationMotionSpec, WallSpec,
+    BoxWallSpec, CylinderWallSpec, GenerateSpec, MeshWallSpec, MotionSpec, OscillationMotionSpec,
+    PlaneWallSpec, RotationMotionSpec, RotationSpec, TranslationMotionSpec, WallSpec,
 };
 
 /// A 3-vector `[x, y, z]`.
@@ -62,6 +63,10 @@ pub struct ScenarioFile {
     pub walls: Vec<WallSpec>,
     /// Duration, time step, outputs and random seed.
     pub run: RunSpec,
+    /// Mixing index, dispersion, drum measures, snapshots and ParaView output. Default:
+    /// all on with defaults chosen from the scene (see [`MeasuresSpec`]).
+    #[serde(default)]
+    pub measures: MeasuresSpec,
 }
 
 fn default_gravity() -> Vec3Spec {

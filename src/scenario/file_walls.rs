@@ -160,8 +160,14 @@ pub struct CylinderWallSpec {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MeshWallSpec {
-    /// STL or OBJ file, relative to the scenario file's folder (or absolute).
-    pub file: String,
+    /// STL or OBJ file, relative to the scenario file's folder (or absolute). Give this
+    /// or `generate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// A mesh built by one of mixdem's generators instead of a file (`mixdem mesh`
+    /// lists them), placed like a file's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generate: Option<GenerateSpec>,
     /// Uniform scale factor applied first (e.g. 0.001 for a file in millimetres), > 0.
     /// Default 1.
     #[serde(default = "default_scale")]
@@ -172,6 +178,25 @@ pub struct MeshWallSpec {
     /// Translation applied last (m). Default zero.
     #[serde(default)]
     pub translate_m: Vec3Spec,
+}
+
+/// A generated mesh: the generator, the part and parameters over its defaults.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GenerateSpec {
+    /// drum, mill, double_cone, v_blender, tote, flat_blade, ribbon or silo.
+    pub kind: String,
+    /// The part: "vessel" (every kind) or "impeller" (flat_blade, ribbon). Default
+    /// "vessel".
+    #[serde(default = "default_part")]
+    pub part: String,
+    /// Parameters by name (`mixdem mesh` lists them with their defaults and units).
+    #[serde(default)]
+    pub params: std::collections::BTreeMap<String, f64>,
+}
+
+fn default_part() -> String {
+    "vessel".into()
 }
 
 fn default_scale() -> f64 {

@@ -25,6 +25,7 @@ pub mod file;
 mod file_choice;
 mod file_grains;
 mod file_laws;
+pub mod file_measures;
 mod file_walls;
 mod fill;
 mod grain_rules;
@@ -32,6 +33,7 @@ mod grains;
 mod grid;
 mod laws;
 mod load;
+mod measures;
 mod overlaps;
 mod run_control;
 mod validate;
@@ -39,6 +41,7 @@ mod walls;
 
 pub use fill::MAX_GRAINS;
 pub use load::{FORMAT_VERSION, ScenarioError, load_path, load_str, parse_str};
+pub use measures::DEFAULT_SNAPSHOTS;
 
 /// The draft-07 JSON Schema of the scenario file ([`file::ScenarioFile`]), with the doc
 /// comments (units, defaults) as descriptions.

@@ -7,7 +7,7 @@ use crate::math::Vec3;
 use crate::model::{Material, Model, PairCoefficients, Species};
 
 use super::file::{MaterialSpec, PairSpec, ScenarioFile, Vec3Spec};
-use super::{ScenarioError, grains, laws, run_control, walls};
+use super::{ScenarioError, grains, laws, measures, run_control, walls};
 
 /// Where errors point: the scenario file, plus helpers that build [`ScenarioError::Invalid`].
 pub(crate) struct Ctx<'a> {
@@ -176,7 +176,7 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
         ));
     }
     unique_names(&cx, &names, |i| format!("species[{i}]"), "species")?;
-    let species = names
+    let species: Vec<Species> = names
         .iter()
         .map(|n| Species {
             name: n.to_string(),
@@ -185,6 +185,7 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
     let walls = walls::build(&cx, &file.walls, &materials)?;
     let grains = grains::build(&cx, file, &materials, &names, &walls)?;
     let control = run_control::run_control(&cx, &file.run, gravity, &grains, &walls)?;
+    let measures = measures::build(&cx, &file.measures, &species, &grains, &walls, gravity)?;
     Ok(Model {
         name,
         gravity,
@@ -195,6 +196,7 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
         grains,
         walls,
         control,
+        measures,
     })
 }
 

@@ -3,7 +3,9 @@
 
 use std::sync::Arc;
 
+use crate::geometry::mesh::TriMeshData;
 use crate::geometry::mesh_io::{Placement, load_mesh, place};
+use crate::geometry::mixers::generate_part;
 use crate::math::Vec3;
 use crate::model::{Material, Motion, Wall, WallShape};
 
@@ -304,28 +306,26 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
         }
         None => None,
     };
-    let file_field = format!("{field}.file");
-    if m.file.trim().is_empty() {
-        return Err(cx.invalid(
-            file_field,
-            "is empty",
-            "give the path of an STL or OBJ file",
-        ));
-    }
-    let folder = cx.path.parent().unwrap_or(std::path::Path::new(""));
-    let resolved = folder.join(&m.file);
-    let mut data = load_mesh(&resolved).map_err(|source| ScenarioError::Mesh {
-        path: cx.path.to_path_buf(),
-        field_path: file_field.clone(),
-        source,
-    })?;
-    if data.triangles.is_empty() {
-        return Err(cx.invalid(
-            file_field,
-            format!("= \"{}\" contains no triangles", m.file),
-            "export the mesh again, or remove the wall",
-        ));
-    }
+    let (mut data, source) = match (&m.file, &m.generate) {
+        (Some(_), Some(_)) | (None, None) => {
+            return Err(cx.invalid(
+                field,
+                "needs exactly one of \"file\" and \"generate\"",
+                "give the mesh file, or a generator such as {\"kind\": \"drum\"}",
+            ));
+        }
+        (Some(file), None) => mesh_file(cx, field, file)?,
+        (None, Some(g)) => {
+            let data = generate_part(&g.kind, &g.part, &g.params).map_err(|e| {
+                cx.invalid(
+                    format!("{field}.generate"),
+                    e.to_string(),
+                    "`mixdem mesh` lists the kinds, their parts and parameters",
+                )
+            })?;
+            (data, format!("generated {} {}", g.kind, g.part))
+        }
+    };
     let placement = Placement {
         scale,
         rotation_axis_angle,
@@ -334,6 +334,33 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
     place(&mut data, &placement);
     Ok(WallShape::Mesh {
         mesh: Arc::new(data),
-        source: resolved.display().to_string(),
+        source,
     })
+}
+
+/// The mesh in `file` (relative to the scenario's folder) and its resolved path.
+fn mesh_file(cx: &Ctx, field: &str, file: &str) -> Result<(TriMeshData, String)> {
+    let file_field = format!("{field}.file");
+    if file.trim().is_empty() {
+        return Err(cx.invalid(
+            file_field,
+            "is empty",
+            "give the path of an STL or OBJ file",
+        ));
+    }
+    let folder = cx.path.parent().unwrap_or(std::path::Path::new(""));
+    let resolved = folder.join(file);
+    let data = load_mesh(&resolved).map_err(|source| ScenarioError::Mesh {
+        path: cx.path.to_path_buf(),
+        field_path: file_field.clone(),
+        source,
+    })?;
+    if data.triangles.is_empty() {
+        return Err(cx.invalid(
+            file_field,
+            format!("= \"{file}\" contains no triangles"),
+            "export the mesh again, or remove the wall",
+        ));
+    }
+    Ok((data, resolved.display().to_string()))
 }

@@ -229,6 +229,9 @@ pub(super) fn cross_chunk(
                     };
                     st.grain_contacts += 1;
                     st.overlap(ov, [e.i, e.j]);
+                    if correct {
+                        st.loss.add(&p.loss, dt);
+                    }
                 }
                 None => o.active = false,
             }
@@ -293,6 +296,9 @@ pub(super) fn gather_chunk(
             ic[j] -= p.impulse_i;
             st.grain_contacts += 1;
             st.overlap(ov, [e.i, e.j]);
+            if correct {
+                st.loss.add(&p.loss, dt);
+            }
         }
     }
     st

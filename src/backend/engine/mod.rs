@@ -35,6 +35,7 @@ use rayon::prelude::*;
 use crate::backend::Backend;
 use crate::contact::ContactState;
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
+use crate::dynamics::ledger::{Ledger, LossSum};
 use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 use crate::model::Model;
@@ -80,6 +81,8 @@ pub struct Histories {
     pub pairs: Vec<(Entry, ContactState)>,
     /// The grains near some wall, increasing, with their wall-contact histories.
     pub walls: Vec<(u32, Vec<WallSlot>)>,
+    /// The energy ledger so far.
+    pub ledger: Ledger,
 }
 
 /// Settings of the engine.
@@ -109,6 +112,8 @@ pub struct Engine<S: Search> {
     step: u64,
     scratch: Scratch,
     wall_out: Vec<(GrainForces, StepStats)>,
+    /// Energy the contacts took since the start of the run.
+    loss: LossSum,
 }
 
 impl<S: Search> Engine<S> {
@@ -134,6 +139,7 @@ impl<S: Search> Engine<S> {
             step: 0,
             scratch: Scratch::default(),
             wall_out: Vec::new(),
+            loss: LossSum::default(),
         }
     }
 
@@ -180,6 +186,14 @@ impl<S: Search> Backend for Engine<S> {
             evaluations: self.step,
             pairs: self.list.touching(),
             walls: self.near.histories(),
+            ledger: self.ledger(),
+        }
+    }
+
+    fn ledger(&self) -> Ledger {
+        Ledger {
+            loss: self.loss,
+            walls: self.near.wall_loads(self.walls.len()),
         }
     }
 
@@ -187,6 +201,8 @@ impl<S: Search> Backend for Engine<S> {
         self.step = h.evaluations;
         self.list.carry(h.pairs);
         self.near.carry(h.walls);
+        self.near.set_wall_loads(h.ledger.walls);
+        self.loss = h.ledger.loss;
         // a build at the saved positions carries them over: which pairs and walls are
         // listed beyond the touching ones changes no force, so the build need not happen
         // where the stopped run had its last one
@@ -253,8 +269,8 @@ impl<S: Search> Engine<S> {
             let pass = self.wall_pass(ia, s.time);
             for k in 0..near.grains.len() {
                 let i = near.grains[k] as usize;
-                let (walls, slots) = near.parts(k);
-                let (g, st) = pass.grain(s, i, walls, slots, &mut scratch);
+                let (walls, slots, loads) = near.parts(k);
+                let (g, st) = pass.grain(s, i, walls, slots, loads, &mut scratch);
                 s.f[i] = g.force;
                 s.t[i] = g.torque;
                 s.impulse[i] = g.impulse;
@@ -276,8 +292,12 @@ impl<S: Search> Engine<S> {
                 s.impulse[j] -= p.impulse_i;
                 stats.grain_contacts += 1;
                 stats.overlap(o, [e.i, e.j]);
+                if correct {
+                    stats.loss.add(&p.loss, dt);
+                }
             }
         }
+        self.loss = self.loss.merge(stats.loss);
         ia.stats = stats;
     }
 
@@ -342,6 +362,7 @@ impl<S: Search> Engine<S> {
             s.impulse = imp;
             wall_stats.merge(pair_stats)
         });
+        self.loss = self.loss.merge(stats.loss);
         ia.stats = stats;
     }
 }

@@ -30,6 +30,7 @@ use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search, rebuild};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
+use crate::dynamics::ledger::LossSum;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
 use crate::math::Vec3;
 
@@ -76,7 +77,8 @@ impl<S: Search> Engine<S> {
         let mut taken = 0;
         let mut drift = true;
         while taken < n {
-            let (steps, end, stats) = self.segment(s, ia, integ, n - taken, drift, stop);
+            let (steps, end, stats, loss) = self.segment(s, ia, integ, n - taken, drift, stop);
+            self.loss = self.loss.merge(loss);
             taken += steps;
             s.step += steps;
             s.time = s.step as f64 * integ.dt;
@@ -112,7 +114,7 @@ impl<S: Search> Engine<S> {
         max_steps: u64,
         drift_first: bool,
         stop: Option<StopTest<'_>>,
-    ) -> (u64, End, StepStats) {
+    ) -> (u64, End, StepStats, LossSum) {
         // a team of one walks the list as one chunk: no cross pairs, as the serial path
         let solo = self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS;
         let n_chunks = if solo {
@@ -165,6 +167,7 @@ impl<S: Search> Engine<S> {
         let near = near.split();
         let (near_grains, near_start, near_walls) = (near.grains, near.start, near.walls);
         let near_slots = Parts::new(near.slots);
+        let near_loads = Parts::new(near.loads);
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
         let base_step = *base_step;
         let n = s.len();
@@ -256,12 +259,14 @@ impl<S: Search> Engine<S> {
                 let k_lo = near_grains.partition_point(|&g| (g as usize) < r.start);
                 let k_hi = near_grains.partition_point(|&g| (g as usize) < r.end);
                 // SAFETY: a claimed block of grains and its near grains
-                let (f, t, im, slots) = unsafe {
+                let (e_lo, e_hi) = (near_start[k_lo] as usize, near_start[k_hi] as usize);
+                let (f, t, im, slots, loads) = unsafe {
                     (
                         fp.get(r.clone()),
                         tp.get(r.clone()),
                         ip.get(r.clone()),
                         near_slots.get(k_lo..k_hi),
+                        near_loads.get(e_lo..e_hi),
                     )
                 };
                 f.fill(Vec3::ZERO);
@@ -270,8 +275,9 @@ impl<S: Search> Engine<S> {
                 let mut mine = StepStats::default();
                 for (k, sl) in (k_lo..k_hi).zip(slots.iter_mut()) {
                     let i = near_grains[k] as usize;
-                    let ws = &near_walls[near_start[k] as usize..near_start[k + 1] as usize];
-                    let (g, gs) = pass.grain(st, i, ws, sl, scr);
+                    let e = near_start[k] as usize..near_start[k + 1] as usize;
+                    let ld = &mut loads[e.start - e_lo..e.end - e_lo];
+                    let (g, gs) = pass.grain(st, i, &near_walls[e], sl, ld, scr);
                     let l = i - r.start;
                     f[l] = g.force;
                     t[l] = g.torque;
@@ -320,7 +326,7 @@ impl<S: Search> Engine<S> {
         };
 
         let near_ref = &near_moved;
-        let body = |m: &Member<'_>| -> (u64, End, StepStats) {
+        let body = |m: &Member<'_>| -> (u64, End, StepStats, LossSum) {
             let mut scratch = Scratch::default();
             let mut poses = Vec::new();
             let [mut drifts, mut wall_turns, mut kicks] =
@@ -328,6 +334,8 @@ impl<S: Search> Engine<S> {
             let [mut crosses, mut gathers] =
                 [&cross_claims, &gather_claims].map(|c| c.turn(m.count));
             let mut steps = 0u64;
+            // every member sees the same pooled statistics, so every sum is the same
+            let mut loss = LossSum::default();
             if drift_first {
                 let mut moved = false;
                 while let Some(b) = drifts.take() {
@@ -338,7 +346,7 @@ impl<S: Search> Engine<S> {
                     ..Default::default()
                 });
                 if p.flag || (any_moving && near_ref(time_of(0))) {
-                    return (0, End::Rebuild, StepStats::default());
+                    return (0, End::Rebuild, StepStats::default(), LossSum::default());
                 }
             }
             loop {
@@ -395,11 +403,12 @@ impl<S: Search> Engine<S> {
                     stats: mine,
                 });
                 steps += 1;
+                loss = loss.merge(p.stats.loss);
                 if steps == max_steps || p.flag || stop.is_some_and(|test| test(&p.stats)) {
                     while let Some(b) = kicks.take() {
                         kick_block(block(b));
                     }
-                    return (steps, End::Done, p.stats);
+                    return (steps, End::Done, p.stats, loss);
                 }
                 // 5. and 1.: this step's final kick and the next step's drift
                 let mut moved = false;
@@ -411,7 +420,7 @@ impl<S: Search> Engine<S> {
                     ..Default::default()
                 });
                 if q.flag || (any_moving && near_ref(time_of(steps))) {
-                    return (steps, End::Rebuild, p.stats);
+                    return (steps, End::Rebuild, p.stats, loss);
                 }
             }
         };

@@ -10,6 +10,7 @@ use super::Search;
 use super::moving::{Moving, wall_velocity};
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::interact::WALL;
+use crate::dynamics::ledger::{WallFrame, WallLoad};
 use crate::dynamics::{
     GrainForces, GrainState, StepStats, WallContact, evaluate_wall, wall_contact,
 };
@@ -28,6 +29,25 @@ pub struct EngineWall {
     pub moving: Option<Moving>,
     /// Its removal time (s): from then on it has no contacts (infinite: it stays).
     pub until: f64,
+    /// The fixed point its torque is taken about (m): a rotation's point, a cylinder's
+    /// base, else the origin.
+    pub reference: Vec3,
+}
+
+impl EngineWall {
+    /// The wall's angular velocity (rad/s) at `t`, at pose `pose`: its motion's and a
+    /// cylinder's own spin.
+    #[inline]
+    pub fn spin(&self, pose: &Pose, t: f64) -> Vec3 {
+        let own = match &self.geom {
+            WallGeom::Cylinder(c) if c.omega != 0.0 => pose.dir_to_world(c.omega * c.axis),
+            _ => Vec3::ZERO,
+        };
+        own + self
+            .moving
+            .as_ref()
+            .map_or(Vec3::ZERO, |m| m.motion.angular_velocity(t))
+    }
 }
 
 /// A wall's shape as the engine evaluates it.
@@ -71,6 +91,7 @@ pub fn engine_walls(model: &Model) -> Vec<EngineWall> {
             },
             moving: Moving::of(w),
             until: w.removed_at_s.unwrap_or(f64::INFINITY),
+            reference: w.reference_point(),
         })
         .collect()
 }
@@ -117,6 +138,10 @@ pub struct NearWalls {
     walls: Vec<u16>,
     /// Wall-contact histories, by position in `grains`.
     slots: Vec<Vec<WallSlot>>,
+    /// What each wall of `walls` gave its grain since the last rebuild.
+    loads: Vec<WallLoad>,
+    /// What each wall gave the grains before the last rebuild, by wall index.
+    totals: Vec<WallLoad>,
     /// The time (s) of the positions and wall poses of the last rebuild.
     ref_time: f64,
 }
@@ -131,6 +156,8 @@ pub struct NearParts<'a> {
     pub walls: &'a [u16],
     /// Wall-contact histories, by position in `grains`.
     pub slots: &'a mut [Vec<WallSlot>],
+    /// The loads of `walls` (see [`NearWalls`]).
+    pub loads: &'a mut [WallLoad],
 }
 
 impl NearWalls {
@@ -159,6 +186,7 @@ impl NearWalls {
         if walls.is_empty() {
             return;
         }
+        self.fold_loads(walls.len());
         let old_grains = std::mem::take(&mut self.grains);
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();
@@ -224,13 +252,41 @@ impl NearWalls {
             }
         }
         self.start.push(self.walls.len() as u32);
+        self.loads.clear();
+        self.loads.resize(self.walls.len(), WallLoad::default());
+    }
+
+    /// Move the loads since the last rebuild into the totals (integer sums: when this
+    /// happens changes nothing).
+    fn fold_loads(&mut self, n_walls: usize) {
+        self.totals.resize(n_walls, WallLoad::default());
+        for (w, l) in self.walls.iter().zip(&self.loads) {
+            self.totals[*w as usize].merge(l);
+        }
+        self.loads.iter_mut().for_each(|l| *l = WallLoad::default());
+    }
+
+    /// What each of the `n_walls` walls gave the grains since the start of the run.
+    pub fn wall_loads(&self, n_walls: usize) -> Vec<WallLoad> {
+        let mut t = self.totals.clone();
+        t.resize(n_walls, WallLoad::default());
+        for (w, l) in self.walls.iter().zip(&self.loads) {
+            t[*w as usize].merge(l);
+        }
+        t
+    }
+
+    /// Start the totals from `loads` (a checkpoint's).
+    pub fn set_wall_loads(&mut self, loads: Vec<WallLoad>) {
+        self.totals = loads;
+        self.loads.iter_mut().for_each(|l| *l = WallLoad::default());
     }
 
     /// The walls near the `k`-th near grain and its histories.
     #[inline]
-    pub fn parts(&mut self, k: usize) -> (&[u16], &mut Vec<WallSlot>) {
+    pub fn parts(&mut self, k: usize) -> (&[u16], &mut Vec<WallSlot>, &mut [WallLoad]) {
         let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
-        (&self.walls[a..b], &mut self.slots[k])
+        (&self.walls[a..b], &mut self.slots[k], &mut self.loads[a..b])
     }
 
     /// Its parts, for a team evaluation.
@@ -240,6 +296,7 @@ impl NearWalls {
             start: &self.start,
             walls: &self.walls,
             slots: &mut self.slots,
+            loads: &mut self.loads,
         }
     }
 
@@ -252,13 +309,15 @@ impl NearWalls {
         out: &mut Vec<(GrainForces, StepStats)>,
     ) {
         let (grains, start, walls) = (&self.grains, &self.start, &self.walls);
+        let loads = split_by(&mut self.loads, start);
         self.slots
             .par_iter_mut()
+            .zip(loads)
             .enumerate()
             .with_min_len(64)
-            .map_init(Scratch::default, |scr, (k, sl)| {
+            .map_init(Scratch::default, |scr, (k, (sl, ld))| {
                 let near = &walls[start[k] as usize..start[k + 1] as usize];
-                pass.grain(s, grains[k] as usize, near, sl, scr)
+                pass.grain(s, grains[k] as usize, near, sl, ld, scr)
             })
             .collect_into_vec(out);
     }
@@ -278,6 +337,7 @@ impl NearWalls {
         self.ref_time = f64::NEG_INFINITY;
         self.start.clear();
         self.walls.clear();
+        self.loads.clear();
     }
 
     /// The (wall, feature) keys of grain `i`'s wall contacts at the last evaluation.
@@ -287,6 +347,17 @@ impl NearWalls {
             Err(_) => Vec::new(),
         }
     }
+}
+
+/// `v` cut at `start` (`start[k]..start[k+1]` for every k).
+fn split_by<'a, T>(mut v: &'a mut [T], start: &[u32]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(start.len().saturating_sub(1));
+    for w in start.windows(2) {
+        let (a, b) = std::mem::take(&mut v).split_at_mut((w[1] - w[0]) as usize);
+        out.push(a);
+        v = b;
+    }
+    out
 }
 
 /// Whether one of the triangles `tris` of `mesh` comes within `reach` of `c` (a search
@@ -346,6 +417,7 @@ impl<S: Search> WallPass<'_, S> {
         i: usize,
         near: &[u16],
         slots: &mut Vec<WallSlot>,
+        loads: &mut [WallLoad],
         scr: &mut Scratch,
     ) -> (GrainForces, StepStats) {
         let (c, r) = (s.x[i], s.radius[i]);
@@ -355,13 +427,23 @@ impl<S: Search> WallPass<'_, S> {
             slots.clear();
             return (acc, stats);
         }
-        for &w in near {
+        for (&w, load) in near.iter().zip(loads) {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
             if self.time >= wall.until {
                 continue;
             }
             // the grain in the wall's own frame; normals and velocities back in the world
             let pose = pose_of(self.poses, w);
+            let frame = WallFrame {
+                reference: wall.reference,
+                spin: wall.spin(&pose, self.time),
+            };
+            let mut out = Out {
+                acc: &mut acc,
+                stats: &mut stats,
+                load,
+                frame: &frame,
+            };
             let moving = wall.moving.as_ref();
             let x = if moving.is_some() { pose.to_own(c) } else { c };
             let world = |pc: &AnalyticContact, own_spin: Vec3| match moving {
@@ -377,7 +459,7 @@ impl<S: Search> WallPass<'_, S> {
                 WallGeom::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(x, r, *point, *normal) {
                         let (pc, v) = world(&pc, Vec3::ZERO);
-                        self.one(s, i, w, &pc, v, &[], slots, &mut acc, &mut stats);
+                        self.one(s, i, w, &pc, v, &[], slots, &mut out);
                     }
                 }
                 WallGeom::Cylinder(cyl) => {
@@ -386,7 +468,7 @@ impl<S: Search> WallPass<'_, S> {
                     for pc in &scr.analytic {
                         let spin = cyl.velocity_at(x + (r - pc.overlap) * pc.normal);
                         let (pc, v) = world(pc, spin);
-                        self.one(s, i, w, &pc, v, &[], slots, &mut acc, &mut stats);
+                        self.one(s, i, w, &pc, v, &[], slots, &mut out);
                     }
                 }
                 WallGeom::Mesh { mesh, topo } => {
@@ -404,7 +486,7 @@ impl<S: Search> WallPass<'_, S> {
                             overlap: mc.overlap,
                         };
                         let (pc, v) = world(&own, Vec3::ZERO);
-                        self.one(s, i, w, &pc, v, &scr.nbrs, slots, &mut acc, &mut stats);
+                        self.one(s, i, w, &pc, v, &scr.nbrs, slots, &mut out);
                     }
                 }
             }
@@ -423,8 +505,7 @@ impl<S: Search> WallPass<'_, S> {
         wall_velocity: Vec3,
         neighbours: &[u32],
         slots: &mut Vec<WallSlot>,
-        acc: &mut GrainForces,
-        stats: &mut StepStats,
+        out: &mut Out<'_>,
     ) {
         let (wall, sub) = (w as u32, pc.feature);
         let mut idx = slots.iter().position(|sl| sl.wall == wall && sl.sub == sub);
@@ -458,16 +539,34 @@ impl<S: Search> WallPass<'_, S> {
             normal: pc.normal,
             overlap: pc.overlap,
             wall_velocity,
+            wall_spin: out.frame.spin,
         };
         let pair = wall_contact(s, i, &wc, self.dt);
         let law = self.laws.get(s.material[i], self.wall_material[w]);
         let g = evaluate_wall(&pair, law, &mut slots[k].state, new, self.dt, self.correct);
-        acc.force += g.force;
-        acc.torque += g.torque;
-        acc.impulse += g.impulse;
-        stats.wall_contacts += 1;
-        stats.overlap(pc.overlap / (2.0 * r_of(s, i)), [i as u32, WALL]);
+        out.acc.force += g.force;
+        out.acc.torque += g.torque;
+        out.acc.impulse += g.impulse;
+        out.stats.wall_contacts += 1;
+        out.stats
+            .overlap(pc.overlap / (2.0 * r_of(s, i)), [i as u32, WALL]);
+        // the initial evaluation (no edge correction) is not integrated across a step
+        if self.correct {
+            out.stats.loss.add(&g.loss, self.dt);
+            let parts = (g.force, g.torque, g.impulse);
+            out.load
+                .add(s.x[i], pair.arm, &wc, out.frame, parts, self.dt);
+        }
     }
+}
+
+/// Where one grain's wall contacts with one wall go: the grain's forces, the step's
+/// counters and the wall's load.
+struct Out<'a> {
+    acc: &'a mut GrainForces,
+    stats: &'a mut StepStats,
+    load: &'a mut WallLoad,
+    frame: &'a WallFrame,
 }
 
 #[inline]

@@ -65,7 +65,8 @@ pub enum Arrangement {
     /// It gives up after 1000 × `count` attempts, or earlier once its acceptance rate shows
     /// that the remaining grains cannot fit within that budget. Random insertion reaches a
     /// solid fraction of about 0.35 for equal spheres; use the lattice (and settle) for
-    /// denser packings.
+    /// denser packings. No grain is placed overlapping a mesh wall (as it is at t = 0),
+    /// so a vessel can be filled around its impeller.
     Random,
 }
 

@@ -201,11 +201,13 @@ fn row_half(rho: f64, spacing: f64, j: i64) -> i64 {
 }
 
 /// Random sequential insertion of spheres of the given diameters (insert in the given order,
-/// largest first for best results), uniform in `region`, without overlaps.
+/// largest first for best results), uniform in `region`, without overlaps and where
+/// `blocked(centre, radius)` is false.
 pub(crate) fn random(
     region: &Region,
     diameters: &[f64],
     rng: &mut Rng,
+    blocked: &dyn Fn(Vec3, f64) -> bool,
 ) -> Result<Vec<Vec3>, FillError> {
     let wanted = diameters.len();
     let d_max = diameters.iter().copied().fold(0.0, f64::max);
@@ -235,7 +237,7 @@ pub(crate) fn random(
             window_tries += 1;
             let p = sample_in(region, frame, r, rng)
                 .ok_or(FillError::NothingFits { diameter: 2.0 * r })?;
-            let free = !grid.any_overlap(p, r, &positions, &radii);
+            let free = !grid.any_overlap(p, r, &positions, &radii) && !blocked(p, r);
             if free {
                 grid.insert(k as u32, p);
                 positions.push(p);

@@ -85,7 +85,7 @@ fn random_insertion_has_no_overlaps_and_is_reproducible() {
         let mut rng = Rng::new(seed);
         let mut d = dist.sample(2000, &mut rng);
         d.sort_by(|a, b| b.total_cmp(a));
-        let p = random(&region, &d, &mut rng).unwrap();
+        let p = random(&region, &d, &mut rng, &|_, _| false).unwrap();
         (p, d)
     };
     let (p, d) = run(3);
@@ -109,7 +109,7 @@ fn random_insertion_reports_how_many_fit() {
     // ~30% solid fraction of 1 cm grains in a 5 cm box: about 72 grains; insertion cannot
     // reach it, so it stops after its attempt budget.
     let d = vec![0.01; 72];
-    match random(&cube(0.05), &d, &mut Rng::new(1)) {
+    match random(&cube(0.05), &d, &mut Rng::new(1), &|_, _| false) {
         Err(FillError::CouldPlaceOnly { placed, wanted }) => {
             assert!(placed > 10 && placed < 72, "placed {placed}");
             assert_eq!(wanted, 72);
@@ -117,7 +117,9 @@ fn random_insertion_reports_how_many_fit() {
         other => panic!("expected CouldPlaceOnly, got {other:?}"),
     }
     assert!(matches!(
-        random(&cube(0.05), &vec![0.01; 1000], &mut Rng::new(1)),
+        random(&cube(0.05), &vec![0.01; 1000], &mut Rng::new(1), &|_, _| {
+            false
+        }),
         Err(FillError::TooDense { .. })
     ));
 }
@@ -131,7 +133,7 @@ fn random_in_cylinder_is_inside() {
         height: 0.1,
     };
     let d = vec![0.01; 300];
-    let p = random(&region, &d, &mut Rng::new(9)).unwrap();
+    let p = random(&region, &d, &mut Rng::new(9), &|_, _| false).unwrap();
     for q in &p {
         let rel = *q - Vec3::new(1.0, 2.0, 3.0);
         assert!(rel.y >= 0.005 - 1e-12 && rel.y <= 0.095 + 1e-12);

@@ -58,6 +58,7 @@ pub(crate) fn build(
                     cx,
                     &base,
                     src,
+                    walls,
                     region,
                     species,
                     set.len(),
@@ -175,11 +176,29 @@ fn explicit_source(
     Ok(())
 }
 
+/// Whether a sphere at `p` of radius `r` would overlap a mesh wall (where it is at t = 0):
+/// a random fill places its grains clear of the meshes (an impeller in its vessel).
+fn meshes_block(walls: &[Wall], p: Vec3, r: f64) -> bool {
+    use crate::geometry::triangle::closest_point;
+    use crate::model::WallShape;
+    walls.iter().any(|w| match &w.shape {
+        WallShape::Mesh { mesh, .. } => mesh.triangles.iter().any(|t| {
+            let [a, b, c] = t.map(|k| mesh.vertices[k as usize]);
+            let (lo, hi) = (a.min(b).min(c) - r, a.max(b).max(c) + r);
+            p.cmpge(lo).all()
+                && p.cmple(hi).all()
+                && (closest_point(p, a, b, c).0 - p).length_squared() < r * r
+        }),
+        _ => false,
+    })
+}
+
 /// The grains `(centre, diameter, species)` of one fill source.
 fn fill_source(
     cx: &Ctx,
     base: &str,
     src: &GrainSourceSpec,
+    walls: &[Wall],
     region: &RegionSpec,
     species: &[&str],
     already: usize,
@@ -248,7 +267,8 @@ fn fill_source(
             let mut diameters = size.sample(n, rng);
             diameters.sort_by(|a, b| b.total_cmp(a));
             (
-                fill::random(&region, &diameters, rng).map_err(fill_err)?,
+                fill::random(&region, &diameters, rng, &|p, r| meshes_block(walls, p, r))
+                    .map_err(fill_err)?,
                 diameters,
             )
         }

@@ -27,7 +27,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
 use super::neighbours::Hist;
 use super::team::{self, Member, Parts, Pooled};
-use super::walls::{Scratch, WallPass, poses_at, walls_moved};
+use super::walls::{Entries, Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search, rebuild};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::LossSum;
@@ -166,6 +166,7 @@ impl<S: Search> Engine<S> {
         let near_moved = |t: f64| walls_moved(walls, ref_time, t, skin_now);
         let near = near.split();
         let (near_grains, near_start, near_walls) = (near.grains, near.start, near.walls);
+        let (near_tri_start, near_tris) = (near.tri_start, near.tris);
         let near_slots = Parts::new(near.slots);
         let near_loads = Parts::new(near.loads);
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
@@ -277,7 +278,12 @@ impl<S: Search> Engine<S> {
                     let i = near_grains[k] as usize;
                     let e = near_start[k] as usize..near_start[k + 1] as usize;
                     let ld = &mut loads[e.start - e_lo..e.end - e_lo];
-                    let (g, gs) = pass.grain(st, i, &near_walls[e], sl, ld, scr);
+                    let entries = Entries {
+                        walls: &near_walls[e.clone()],
+                        tri_start: &near_tri_start[e.start..=e.end],
+                        tris: near_tris,
+                    };
+                    let (g, gs) = pass.grain(st, i, entries, sl, ld, scr);
                     let l = i - r.start;
                     f[l] = g.force;
                     t[l] = g.torque;

@@ -136,6 +136,13 @@ pub struct NearWalls {
     start: Vec<u32>,
     /// Wall indices.
     walls: Vec<u16>,
+    /// `tri_start[e]..tri_start[e+1]` indexes `tris` for the entry `walls[e]`: the
+    /// triangles of a mesh wall within the grain's radius plus the skin at the rebuild
+    /// (none for an analytic wall). Like the list, valid until a grain or a wall has
+    /// moved half the skin: a step tests only these, with no search.
+    tri_start: Vec<u32>,
+    /// Triangle ids.
+    tris: Vec<u32>,
     /// Wall-contact histories, by position in `grains`.
     slots: Vec<Vec<WallSlot>>,
     /// What each wall of `walls` gave its grain since the last rebuild.
@@ -154,6 +161,10 @@ pub struct NearParts<'a> {
     pub start: &'a [u32],
     /// Wall indices.
     pub walls: &'a [u16],
+    /// Each entry's candidate triangles (see [`NearWalls`]).
+    pub tri_start: &'a [u32],
+    /// Triangle ids.
+    pub tris: &'a [u32],
     /// Wall-contact histories, by position in `grains`.
     pub slots: &'a mut [Vec<WallSlot>],
     /// The loads of `walls` (see [`NearWalls`]).
@@ -191,66 +202,72 @@ impl NearWalls {
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();
         self.walls.clear();
-        // which walls each grain is near, on the current pool (one bit per wall in
-        // blocks of 64), then the lists assembled in grain order
-        let blocks = walls.len().div_ceil(64);
-        let mut masks = vec![0u64; s.len() * blocks];
-        masks
-            .par_chunks_mut(blocks)
-            .enumerate()
+        self.tri_start.clear();
+        self.tris.clear();
+        // which walls each grain is near, with the triangles of a mesh in reach, on the
+        // current pool; then the lists assembled in grain order
+        let near: Vec<Vec<(u16, Vec<u32>)>> = (0..s.len())
+            .into_par_iter()
             .with_min_len(512)
-            .for_each_init(
+            .map_init(
                 || (Vec::new(), Vec::new()),
-                |(tmp, tris), (i, m)| {
+                |(tmp, cand), i| {
+                    let mut out = Vec::new();
                     if !s.present(i) {
-                        return;
+                        return out;
                     }
                     let (x, reach) = (s.x[i], s.radius[i] + skin);
                     for (w, wall) in walls.iter().enumerate() {
                         let c = pose_of(poses, w).to_own(x);
-                        let close = match &wall.geom {
-                            WallGeom::Plane { point, normal } => (c - *point).dot(*normal) < reach,
+                        match &wall.geom {
+                            WallGeom::Plane { point, normal } => {
+                                if (c - *point).dot(*normal) < reach {
+                                    out.push((w as u16, Vec::new()));
+                                }
+                            }
                             WallGeom::Cylinder(cyl) => {
                                 // shut, the bottom reaches every grain the open one does
                                 tmp.clear();
                                 cyl.at(time).contacts(c, reach, tmp);
-                                !tmp.is_empty()
-                            }
-                            WallGeom::Mesh { mesh, .. } => {
-                                search.may_touch_mesh(w, i) && {
-                                    search.triangles(w, c, reach, tris);
-                                    within(mesh, tris, c, reach)
+                                if !tmp.is_empty() {
+                                    out.push((w as u16, Vec::new()));
                                 }
                             }
-                        };
-                        if close {
-                            m[w / 64] |= 1 << (w % 64);
+                            WallGeom::Mesh { mesh, .. } => {
+                                if search.may_touch_mesh(w, i) {
+                                    search.triangles(w, c, reach, cand);
+                                    let t = within(mesh, cand, c, reach);
+                                    if !t.is_empty() {
+                                        out.push((w as u16, t));
+                                    }
+                                }
+                            }
                         }
                     }
+                    out
                 },
-            );
+            )
+            .collect();
         let mut k_old = 0;
-        for i in 0..s.len() {
-            let first = self.walls.len();
-            for (b, &m) in masks[i * blocks..(i + 1) * blocks].iter().enumerate() {
-                let mut m = m;
-                while m != 0 {
-                    self.walls
-                        .push((64 * b + m.trailing_zeros() as usize) as u16);
-                    m &= m - 1;
-                }
+        for (i, entries) in near.into_iter().enumerate() {
+            if entries.is_empty() {
+                continue;
             }
             while k_old < old_grains.len() && (old_grains[k_old] as usize) < i {
                 k_old += 1;
             }
-            if self.walls.len() > first {
-                self.start.push(first as u32);
-                self.grains.push(i as u32);
-                let carried = (k_old < old_grains.len() && old_grains[k_old] as usize == i)
-                    .then(|| std::mem::take(&mut old_slots[k_old]));
-                self.slots.push(carried.unwrap_or_default());
+            self.start.push(self.walls.len() as u32);
+            self.grains.push(i as u32);
+            for (w, t) in entries {
+                self.walls.push(w);
+                self.tri_start.push(self.tris.len() as u32);
+                self.tris.extend_from_slice(&t);
             }
+            let carried = (k_old < old_grains.len() && old_grains[k_old] as usize == i)
+                .then(|| std::mem::take(&mut old_slots[k_old]));
+            self.slots.push(carried.unwrap_or_default());
         }
+        self.tri_start.push(self.tris.len() as u32);
         self.start.push(self.walls.len() as u32);
         self.loads.clear();
         self.loads.resize(self.walls.len(), WallLoad::default());
@@ -284,9 +301,14 @@ impl NearWalls {
 
     /// The walls near the `k`-th near grain and its histories.
     #[inline]
-    pub fn parts(&mut self, k: usize) -> (&[u16], &mut Vec<WallSlot>, &mut [WallLoad]) {
+    pub fn parts(&mut self, k: usize) -> (Entries<'_>, &mut Vec<WallSlot>, &mut [WallLoad]) {
         let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
-        (&self.walls[a..b], &mut self.slots[k], &mut self.loads[a..b])
+        let e = Entries {
+            walls: &self.walls[a..b],
+            tri_start: &self.tri_start[a..=b],
+            tris: &self.tris,
+        };
+        (e, &mut self.slots[k], &mut self.loads[a..b])
     }
 
     /// Its parts, for a team evaluation.
@@ -295,6 +317,8 @@ impl NearWalls {
             grains: &self.grains,
             start: &self.start,
             walls: &self.walls,
+            tri_start: &self.tri_start,
+            tris: &self.tris,
             slots: &mut self.slots,
             loads: &mut self.loads,
         }
@@ -309,6 +333,7 @@ impl NearWalls {
         out: &mut Vec<(GrainForces, StepStats)>,
     ) {
         let (grains, start, walls) = (&self.grains, &self.start, &self.walls);
+        let (tri_start, tris) = (&self.tri_start, &self.tris);
         let loads = split_by(&mut self.loads, start);
         self.slots
             .par_iter_mut()
@@ -316,7 +341,12 @@ impl NearWalls {
             .enumerate()
             .with_min_len(64)
             .map_init(Scratch::default, |scr, (k, (sl, ld))| {
-                let near = &walls[start[k] as usize..start[k + 1] as usize];
+                let (a, b) = (start[k] as usize, start[k + 1] as usize);
+                let near = Entries {
+                    walls: &walls[a..b],
+                    tri_start: &tri_start[a..=b],
+                    tris,
+                };
                 pass.grain(s, grains[k] as usize, near, sl, ld, scr)
             })
             .collect_into_vec(out);
@@ -337,6 +367,8 @@ impl NearWalls {
         self.ref_time = f64::NEG_INFINITY;
         self.start.clear();
         self.walls.clear();
+        self.tri_start.clear();
+        self.tris.clear();
         self.loads.clear();
     }
 
@@ -360,13 +392,35 @@ fn split_by<'a, T>(mut v: &'a mut [T], start: &[u32]) -> Vec<&'a mut [T]> {
     out
 }
 
-/// Whether one of the triangles `tris` of `mesh` comes within `reach` of `c` (a search
-/// offers triangles by their boxes, which for a big triangle reach far past it).
-fn within(mesh: &TriMeshData, tris: &[u32], c: Vec3, reach: f64) -> bool {
-    tris.iter().any(|&t| {
-        let [a, b, d] = mesh.triangles[t as usize].map(|v| mesh.vertices[v as usize]);
-        (closest_point(c, a, b, d).0 - c).length_squared() < reach * reach
-    })
+/// The triangles of `tris` (of `mesh`) that come within `reach` of `c` (a search offers
+/// triangles by their boxes, which for a big triangle reach far past it), in order.
+fn within(mesh: &TriMeshData, tris: &[u32], c: Vec3, reach: f64) -> Vec<u32> {
+    tris.iter()
+        .copied()
+        .filter(|&t| {
+            let [a, b, d] = mesh.triangles[t as usize].map(|v| mesh.vertices[v as usize]);
+            (closest_point(c, a, b, d).0 - c).length_squared() < reach * reach
+        })
+        .collect()
+}
+
+/// One near grain's entries: its walls and their candidate triangles.
+#[derive(Clone, Copy)]
+pub struct Entries<'a> {
+    /// Wall indices.
+    pub walls: &'a [u16],
+    /// `tri_start[e]..tri_start[e+1]` indexes `tris` for `walls[e]` (one more than walls).
+    pub tri_start: &'a [u32],
+    /// Triangle ids (of the whole list).
+    pub tris: &'a [u32],
+}
+
+impl Entries<'_> {
+    /// The candidate triangles of entry `e`.
+    #[inline]
+    pub fn triangles(&self, e: usize) -> &[u32] {
+        &self.tris[self.tri_start[e] as usize..self.tri_start[e + 1] as usize]
+    }
 }
 
 /// A wall contact history of one grain.
@@ -381,7 +435,6 @@ pub struct WallSlot {
 /// Scratch buffers of one worker.
 #[derive(Default)]
 pub struct Scratch {
-    tris: Vec<u32>,
     mesh: Vec<MeshContact>,
     analytic: Vec<AnalyticContact>,
     nbrs: Vec<u32>,
@@ -415,7 +468,7 @@ impl<S: Search> WallPass<'_, S> {
         &self,
         s: &GrainState,
         i: usize,
-        near: &[u16],
+        near: Entries<'_>,
         slots: &mut Vec<WallSlot>,
         loads: &mut [WallLoad],
         scr: &mut Scratch,
@@ -423,11 +476,11 @@ impl<S: Search> WallPass<'_, S> {
         let (c, r) = (s.x[i], s.radius[i]);
         let mut acc = GrainForces::default();
         let mut stats = StepStats::default();
-        if near.is_empty() {
+        if near.walls.is_empty() {
             slots.clear();
             return (acc, stats);
         }
-        for (&w, load) in near.iter().zip(loads) {
+        for (e, (&w, load)) in near.walls.iter().zip(loads).enumerate() {
             let (w, wall) = (w as usize, &self.walls[w as usize]);
             if self.time >= wall.until {
                 continue;
@@ -472,9 +525,9 @@ impl<S: Search> WallPass<'_, S> {
                     }
                 }
                 WallGeom::Mesh { mesh, topo } => {
-                    self.search.triangles(w, x, r, &mut scr.tris);
+                    let cand = near.triangles(e);
                     scr.mesh.clear();
-                    sphere_mesh_contacts(x, r, mesh, topo, &scr.tris, &mut scr.mesh);
+                    sphere_mesh_contacts(x, r, mesh, topo, cand, &mut scr.mesh);
                     for mc in &scr.mesh {
                         scr.nbrs.clear();
                         for v in mesh.triangles[mc.triangle as usize] {

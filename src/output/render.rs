@@ -53,6 +53,26 @@ pub fn cool_warm(u: f64) -> [u8; 3] {
     }
 }
 
+/// The edges worth drawing of a triangle mesh: open edges and creases (the faces on its
+/// two sides more than 25° apart), so a drum shows its rims and lifters, not its facets.
+pub fn feature_edges(verts: &[Vec3], tris: &[[u32; 3]]) -> Vec<[Vec3; 2]> {
+    let mut faces: std::collections::HashMap<(u32, u32), Vec<Vec3>> = Default::default();
+    for t in tris {
+        let [a, b, c] = t.map(|k| verts[k as usize]);
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        for k in 0..3 {
+            let (p, q) = (t[k], t[(k + 1) % 3]);
+            faces.entry((p.min(q), p.max(q))).or_default().push(n);
+        }
+    }
+    let crease = 25f64.to_radians().cos();
+    faces
+        .into_iter()
+        .filter(|(_, n)| n.len() != 2 || n[0].dot(n[1]).abs() < crease)
+        .map(|((p, q), _)| [verts[p as usize], verts[q as usize]])
+        .collect()
+}
+
 /// Screen axes (right, up) and the towards-the-viewer direction of `view`.
 fn camera(view: View) -> (Vec3, Vec3, Vec3) {
     match view {

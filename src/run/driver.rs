@@ -273,8 +273,6 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     // between two outputs go in one call, which stops at the first step the guard flags
     let max_overlap = model.control.max_overlap_over_d;
     let flagged = |st: &StepStats| st.max_overlap_over_d > max_overlap;
-    // no wall moves yet, so nothing does work on the grains but gravity
-    let no_work = Some((&watch, model.gravity));
     sim.in_pool(|sim| -> Result<(), OutputError> {
         let mut n = sim.state.step;
         let next = |n: u64, k: u64| (n / k + 1) * k;
@@ -287,12 +285,18 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             if sink_every.is_some_and(|k| n % k == 0) {
                 sink(&mut sim.state);
             }
+            // the energy may rise by what the walls' work put in (the ledger's)
+            let work: f64 = sim.backend.ledger().walls.iter().map(|l| l.work()).sum();
+            let allowed = guard::EnergyWatch {
+                e0_j: watch.e0_j + work,
+                ..watch
+            };
             if let Some(bad) = guard::check(
                 &sim.state,
                 &sim.stats(),
                 (dt.dt_s, dt.limits.stability_s),
                 max_overlap,
-                no_work,
+                Some((&allowed, model.gravity)),
             ) {
                 instability = Some(bad);
                 let (path, bytes) = save(sim, at, &obs, checkpoint::UNSTABLE_FILE);

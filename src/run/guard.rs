@@ -1,6 +1,6 @@
 //! The stability guard: stops a run whose state has stopped being physical — a
 //! non-finite value, an overlap far past what a contact law can mean, or mechanical
-//! energy that grows with nothing doing work on the grains.
+//! energy that grows beyond the work the walls did on the grains.
 
 use crate::dynamics::interact::WALL;
 use crate::dynamics::{GrainState, StepStats};
@@ -36,8 +36,9 @@ const SOFT_BELOW: f64 = 0.5;
 /// steps (`tests/energy.rs`); an instability grows it without bound.
 pub const MAX_ENERGY_GROWTH: f64 = 0.1;
 
-/// Watches the mechanical energy E = Σ ½ m v² + Σ ½ I ω² − Σ m g·x of a run whose grains
-/// receive no work (no moving walls; gravity's work is the change of −Σ m g·x).
+/// Watches the mechanical energy E = Σ ½ m v² + Σ ½ I ω² − Σ m g·x of a run (gravity's
+/// work is the change of −Σ m g·x; the work of moving walls is added to `e0_j` by the
+/// caller, from the energy ledger).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergyWatch {
     /// E at the start (J).
@@ -77,7 +78,7 @@ impl EnergyWatch {
         Some(Instability {
             cause: format!(
                 "the mechanical energy grew by {grown:e} J ({:.0}% of its scale {:e} J, limit \
-                 {:.0}%) with nothing doing work on the grains; the fastest grains are \
+                 {:.0}%) beyond the work the walls did on the grains; the fastest grains are \
                  {by_ke:?}; {hint}",
                 100.0 * grown / self.scale_j,
                 self.scale_j,

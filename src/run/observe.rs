@@ -403,12 +403,7 @@ impl<'m> Observers<'m> {
         let radii: Vec<f64> = ids.iter().map(|&i| s.radius[i]).collect();
         let colours: Vec<[u8; 3]> = ids.iter().map(|&i| colour_of(i)).collect();
         let (verts, tris, _) = wall_triangles(self.model, t);
-        let edges: Vec<[Vec3; 2]> = tris
-            .iter()
-            .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-            .filter(|e| e[0] < e[1])
-            .map(|e| [verts[e[0] as usize], verts[e[1] as usize]])
-            .collect();
+        let edges = crate::output::render::feature_edges(&verts, &tris);
         let scene = Scene {
             centres: &centres,
             radii: &radii,

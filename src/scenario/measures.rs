@@ -83,8 +83,8 @@ fn mixing(
     let tracer = match (&m.tracer_species, &m.split_axis) {
         (Some(_), Some(_)) => {
             return Err(cx.invalid(
-                f("tracer_species"),
-                "and split_axis are both given; the tracer is one or the other",
+                "measures.mixing",
+                "gives both tracer_species and split_axis; the tracer is one or the other",
                 "remove one of the two",
             ));
         }

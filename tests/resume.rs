@@ -67,14 +67,21 @@ fn fan_floor() -> String {
     stl + "endsolid fan\n"
 }
 
-/// Every output file of a run folder but the checkpoint, with its bytes.
+/// Every output file of a run folder but the checkpoint and run.json, with its bytes.
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files = vec![(
-        "summary.csv".to_string(),
-        std::fs::read(dir.join("summary.csv")).unwrap(),
-    )];
-    let mut frames: Vec<_> = std::fs::read_dir(dir.join("particles"))
-        .unwrap()
+    // the tables (the energy ledger's sums among them) and the pictures too
+    let tables = ["summary", "walls", "energy", "mixing", "dispersion"];
+    let mut files: Vec<(String, Vec<u8>)> = tables
+        .iter()
+        .map(|t| {
+            let name = format!("{t}.csv");
+            let bytes = std::fs::read(dir.join(&name)).unwrap();
+            (name, bytes)
+        })
+        .collect();
+    let mut frames: Vec<_> = ["particles", "png"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(dir.join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .collect();
     frames.sort();

@@ -8,7 +8,7 @@
 //! near-empty cell's fraction is noise). M depends on the cell size: report it with M.
 //! The relative standard deviation RSD = σ / p is given beside it.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use crate::math::Vec3;
 
@@ -31,7 +31,8 @@ pub struct Lacey {
 /// cells of side `cell_m` (m) from the origin, counting cells with at least `min_count`
 /// grains. None when no cell is used or the tracer is absent or everything.
 pub fn lacey(points: &[Vec3], tracer: &[bool], cell_m: f64, min_count: usize) -> Option<Lacey> {
-    let mut cells: HashMap<[i64; 3], (usize, usize)> = HashMap::new();
+    // ordered cells: the sums below then do not depend on a hash seed (reproducible bits)
+    let mut cells: BTreeMap<[i64; 3], (usize, usize)> = BTreeMap::new();
     for (x, &t) in points.iter().zip(tracer) {
         let key = (*x / cell_m).floor().to_array().map(|c| c as i64);
         let e = cells.entry(key).or_default();

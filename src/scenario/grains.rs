@@ -194,6 +194,7 @@ fn meshes_block(walls: &[Wall], p: Vec3, r: f64) -> bool {
 }
 
 /// The grains `(centre, diameter, species)` of one fill source.
+#[allow(clippy::too_many_arguments)]
 fn fill_source(
     cx: &Ctx,
     base: &str,

@@ -18,15 +18,17 @@
 
 mod chunked;
 mod moving;
+mod near;
 mod neighbours;
 mod team;
 mod team_step;
 mod walls;
 
 pub use moving::Moving;
+pub use near::NearWalls;
 pub use neighbours::{Entry, NeighbourList};
 pub use team_step::StopTest;
-pub use walls::{EngineWall, NearWalls, WallGeom, WallSlot, engine_walls};
+pub use walls::{EngineWall, WallGeom, WallSlot, engine_walls};
 
 use std::sync::Arc;
 

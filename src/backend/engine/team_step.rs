@@ -25,9 +25,10 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
+use super::near::Entries;
 use super::neighbours::Hist;
 use super::team::{self, Member, Parts, Pooled};
-use super::walls::{Entries, Scratch, WallPass, poses_at, walls_moved};
+use super::walls::{Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search, rebuild};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::LossSum;

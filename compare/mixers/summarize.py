@@ -1,0 +1,39 @@
+"""One line per mixer run: grains, run time, the power balance at steady state (the
+second half of the run), Lacey's index at the end and the mixing time, and for drums the
+Froude number and the dynamic angle of repose. Reads the run folders given.
+
+Usage: python3 compare/mixers/summarize.py RUN_DIR... > compare/mixers/summary.csv
+"""
+import csv
+import json
+import sys
+from pathlib import Path
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+print("run,grains,wall_s,t_end_s,window_s,wall_power_W,dissipation_W,balance_pct,"
+      "lacey_end,mixing_time_s,froude,angle_deg")
+for d in map(Path, sys.argv[1:]):
+    run = json.load(open(d / "run.json"))
+    rep = run["report"]
+    t_end = rep["time_s"]
+    t0 = t_end / 2
+    energy = [r for r in rows(d / "energy.csv") if float(r["t_s"]) > t0]
+    p = sum(float(r["wall_power_W"]) for r in energy) / len(energy)
+    dis = sum(float(r["dissipation_W"]) for r in energy) / len(energy)
+    mixing = rows(d / "mixing.csv")
+    lacey = mixing[-1]["lacey"] if mixing else ""
+    fr = angle = ""
+    if (d / "drum.csv").exists():
+        drum = [r for r in rows(d / "drum.csv") if float(r["t_s"]) > t0]
+        if drum:
+            fr = drum[-1]["froude"]
+            angle = "%.1f" % (sum(float(r["angle_deg"]) for r in drum) / len(drum))
+    mt = rep.get("mixing_time_s")
+    print(f"{d.name},{run['counts']['grains']},{rep['wall_s']:.0f},{t_end:.2f},{t_end - t0:.2f},"
+          f"{p:.4g},{dis:.4g},{100 * (dis / p - 1):+.2f},{float(lacey):.3f},"
+          f"{'' if mt is None else '%.2f' % mt},{fr and '%.3f' % float(fr)},{angle}")

@@ -19,7 +19,7 @@ pub fn mesh(kind: Option<&str>, out: Option<&Path>, params: &[String]) -> anyhow
         }
         return Ok(ExitCode::SUCCESS);
     };
-    let given = match parse(params) {
+    let (given, out_arg) = match parse(params) {
         Ok(g) => g,
         Err(e) => {
             eprintln!("error: {e}");
@@ -33,7 +33,10 @@ pub fn mesh(kind: Option<&str>, out: Option<&Path>, params: &[String]) -> anyhow
             return Ok(ExitCode::from(2));
         }
     };
-    let out = out.map_or_else(|| PathBuf::from(format!("{kind}.stl")), Path::to_path_buf);
+    let out = out
+        .map(Path::to_path_buf)
+        .or(out_arg)
+        .unwrap_or_else(|| PathBuf::from(format!("{kind}.stl")));
     let single = parts.len() == 1;
     for (part, m) in &parts {
         let path = if single {
@@ -72,9 +75,11 @@ fn part_path(out: &Path, part: &str) -> PathBuf {
     out.with_file_name(format!("{stem}_{part}.stl"))
 }
 
-/// `--name value` pairs.
-fn parse(args: &[String]) -> Result<BTreeMap<String, f64>, String> {
+/// `--name value` pairs, and `--out FILE` among them (clap hands over everything after
+/// the kind).
+fn parse(args: &[String]) -> Result<(BTreeMap<String, f64>, Option<PathBuf>), String> {
     let mut out = BTreeMap::new();
+    let mut file = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let Some(name) = a.strip_prefix("--") else {
@@ -85,10 +90,14 @@ fn parse(args: &[String]) -> Result<BTreeMap<String, f64>, String> {
         let Some(v) = it.next() else {
             return Err(format!("--{name} has no value"));
         };
+        if name == "out" {
+            file = Some(PathBuf::from(v));
+            continue;
+        }
         let v: f64 = v
             .parse()
             .map_err(|_| format!("--{name} {v}: the value is not a number"))?;
         out.insert(name.to_string(), v);
     }
-    Ok(out)
+    Ok((out, file))
 }

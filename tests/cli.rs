@@ -270,3 +270,41 @@ fn a_failed_atomic_write_leaves_no_file() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `mixdem mesh` writes a generator's parts as STL that the mesh reader takes back, and
+/// names a bad parameter with the kind's parameters.
+#[test]
+fn mesh_writes_generated_parts_and_names_bad_parameters() {
+    let d = tmp_dir("mesh");
+    let out = d.join("mixer.stl");
+    let o = mixdem(&[
+        "mesh",
+        "flat_blade",
+        "--blade_height_m",
+        "0.03",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for part in ["vessel", "impeller"] {
+        let path = d.join(format!("mixer_{part}.stl"));
+        let m = mixdem::geometry::mesh_io::load_mesh(&path).expect("the STL reads back");
+        let want = mixdem::geometry::mixers::generate_part(
+            "flat_blade",
+            part,
+            &[("blade_height_m".to_string(), 0.03)].into_iter().collect(),
+        )
+        .unwrap();
+        assert_eq!(m.triangles.len(), want.triangles.len(), "{part}");
+    }
+    let o = mixdem(&["mesh", "drum", "--radius", "0.1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("drum has no parameter \"radius\"")
+            && stderr(&o).contains("\"radius_m\""),
+        "{}",
+        stderr(&o)
+    );
+    let o = mixdem(&["mesh"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("ribbon: helical ribbon mixer"));
+}

@@ -30,7 +30,8 @@ pub struct MixingSpec {
 /// A direction to look along, for snapshots.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub enum View {
-    /// Orthographic along a coordinate axis (0 x, 1 y, 2 z), looking towards −axis.
+    /// Orthographic along a coordinate axis (0 x, 1 y, 2 z): from +x (y right, z up), from
+    /// −y (x right, z up) or from +z (x right, y up): the other two axes right-handed.
     Along(usize),
     /// Orthographic from the (+x, −y, +z) octant, z up.
     ThreeQuarter,

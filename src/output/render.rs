@@ -53,9 +53,11 @@ pub fn cool_warm(u: f64) -> [u8; 3] {
     }
 }
 
-/// The edges worth drawing of a triangle mesh: open edges and creases (the faces on its
-/// two sides more than 25° apart), so a drum shows its rims and lifters, not its facets.
-pub fn feature_edges(verts: &[Vec3], tris: &[[u32; 3]]) -> Vec<[Vec3; 2]> {
+/// The edges worth drawing of a triangle mesh seen from `view`: open edges, creases (the
+/// faces on its two sides more than 25° apart) and the silhouette (one side facing the
+/// viewer, the other away), so a drum shows its rims, lifters and outline, not its facets.
+pub fn feature_edges(verts: &[Vec3], tris: &[[u32; 3]], view: View) -> Vec<[Vec3; 2]> {
+    let back = camera(view).2;
     let mut faces: std::collections::HashMap<(u32, u32), Vec<Vec3>> = Default::default();
     for t in tris {
         let [a, b, c] = t.map(|k| verts[k as usize]);
@@ -68,7 +70,11 @@ pub fn feature_edges(verts: &[Vec3], tris: &[[u32; 3]]) -> Vec<[Vec3; 2]> {
     let crease = 25f64.to_radians().cos();
     faces
         .into_iter()
-        .filter(|(_, n)| n.len() != 2 || n[0].dot(n[1]).abs() < crease)
+        .filter(|(_, n)| {
+            n.len() != 2
+                || n[0].dot(n[1]).abs() < crease
+                || (n[0].dot(back) > 0.0) != (n[1].dot(back) > 0.0)
+        })
         .map(|((p, q), _)| [verts[p as usize], verts[q as usize]])
         .collect()
 }
@@ -77,7 +83,7 @@ pub fn feature_edges(verts: &[Vec3], tris: &[[u32; 3]]) -> Vec<[Vec3; 2]> {
 fn camera(view: View) -> (Vec3, Vec3, Vec3) {
     match view {
         View::Along(0) => (Vec3::Y, Vec3::Z, Vec3::X),
-        View::Along(1) => (-Vec3::X, Vec3::Z, Vec3::Y),
+        View::Along(1) => (Vec3::X, Vec3::Z, -Vec3::Y),
         View::Along(_) => (Vec3::X, Vec3::Y, Vec3::Z),
         View::ThreeQuarter => {
             let back = Vec3::new(1.0, -1.0, 0.8).normalize();

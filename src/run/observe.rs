@@ -403,7 +403,7 @@ impl<'m> Observers<'m> {
         let radii: Vec<f64> = ids.iter().map(|&i| s.radius[i]).collect();
         let colours: Vec<[u8; 3]> = ids.iter().map(|&i| colour_of(i)).collect();
         let (verts, tris, _) = wall_triangles(self.model, t);
-        let edges = crate::output::render::feature_edges(&verts, &tris);
+        let edges = crate::output::render::feature_edges(&verts, &tris, snaps.view);
         let scene = Scene {
             centres: &centres,
             radii: &radii,

@@ -77,7 +77,8 @@ pub struct SnapshotsSpec {
     /// Default: 5 times evenly spaced from the start to the end of the run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub times_s: Option<Vec<f64>>,
-    /// "x", "y" or "z" (orthographic along that axis, looking towards −axis) or
+    /// "x", "y" or "z" (orthographic along that axis: from +x with y right, from −y with
+    /// x right, from +z with x right; z up in the first two) or
     /// "three_quarter". Default: along the vessel's axis if it is horizontal and a
     /// coordinate axis, else "three_quarter".
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,5 +1,6 @@
-"""One line per mixer run: grains, run time, the power balance at steady state (the
-second half of the run), Lacey's index at the end and the mixing time, and for drums the
+"""One line per mixer run: grains, run time, the power balance over the second half of
+the run (the walls' mean power, the contacts' mean dissipation and the bed's energy change:
+the first is the sum of the other two), Lacey's index at the end and the mixing time, and for drums the
 Froude number and the dynamic angle of repose. Reads the run folders given.
 
 Usage: python3 compare/mixers/summarize.py RUN_DIR... > compare/mixers/summary.csv
@@ -15,8 +16,8 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-print("run,grains,wall_s,t_end_s,window_s,wall_power_W,dissipation_W,balance_pct,"
-      "lacey_end,mixing_time_s,froude,angle_deg")
+print("run,grains,wall_s,t_end_s,window_s,wall_power_W,dissipation_W,dissipation_vs_power_pct,"
+      "energy_change_W,lacey_end,mixing_time_s,froude,angle_deg")
 for d in map(Path, sys.argv[1:]):
     run = json.load(open(d / "run.json"))
     rep = run["report"]
@@ -25,6 +26,10 @@ for d in map(Path, sys.argv[1:]):
     energy = [r for r in rows(d / "energy.csv") if float(r["t_s"]) > t0]
     p = sum(float(r["wall_power_W"]) for r in energy) / len(energy)
     dis = sum(float(r["dissipation_W"]) for r in energy) / len(energy)
+    # the rest of the balance: the bed's (kinetic + potential) energy change over the window
+    e = lambda r: float(r["ke_J"]) + float(r["pe_grav_J"])
+    before = [r for r in rows(d / "energy.csv") if float(r["t_s"]) <= t0][-1]
+    de = (e(energy[-1]) - e(before)) / (float(energy[-1]["t_s"]) - float(before["t_s"]))
     mixing = rows(d / "mixing.csv")
     lacey = mixing[-1]["lacey"] if mixing else ""
     fr = angle = ""
@@ -35,5 +40,5 @@ for d in map(Path, sys.argv[1:]):
             angle = "%.1f" % (sum(float(r["angle_deg"]) for r in drum) / len(drum))
     mt = rep.get("mixing_time_s")
     print(f"{d.name},{run['counts']['grains']},{rep['wall_s']:.0f},{t_end:.2f},{t_end - t0:.2f},"
-          f"{p:.4g},{dis:.4g},{100 * (dis / p - 1):+.2f},{float(lacey):.3f},"
+          f"{p:.4g},{dis:.4g},{100 * (dis / p - 1):+.2f},{de:+.3g},{float(lacey):.3f},"
           f"{'' if mt is None else '%.2f' % mt},{fr and '%.3f' % float(fr)},{angle}")

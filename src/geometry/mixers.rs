@@ -123,7 +123,7 @@ pub const KINDS: &[Kind] = &[
                 "outer radius of the ribbon (263 mm diameter)",
             ),
             ("ribbon_width_m", 0.0255, "radial width of the ribbon"),
-            ("ribbon_length_m", 0.276, "length of the ribbon"),
+            ("ribbon_length_m", 0.276, "overall length of the ribbon (its thickness included)"),
             ("ribbon_thickness_m", 0.005, "thickness of the ribbon"),
             ("turns", 1.0, "turns of the ribbon over its length"),
             ("shaft_radius_m", 0.0125, "shaft radius"),
@@ -485,8 +485,11 @@ fn ribbon(p: &Params<'_>) -> Result<Vec<(&'static str, TriMeshData)>, GenerateEr
     if ro >= rv {
         return Err(p.fail("ribbon_radius_m", "does not clear the vessel wall"));
     }
-    if lr + t >= lv {
+    if lr >= lv {
         return Err(p.fail("ribbon_length_m", "does not fit in the vessel"));
+    }
+    if t >= lr {
+        return Err(p.fail("ribbon_thickness_m", "is not below the ribbon's length"));
     }
     if ro - w <= rs {
         return Err(p.fail("ribbon_width_m", "reaches the shaft"));
@@ -500,7 +503,10 @@ fn ribbon(p: &Params<'_>) -> Result<Vec<(&'static str, TriMeshData)>, GenerateEr
         0.0,
         false,
     );
-    let y0 = 0.5 * (lv - lr);
+    // the ribbon's length is its overall length, its thickness included: its ends stay
+    // (lv − lr)/2 from the end walls
+    let y0 = 0.5 * (lv - lr) + 0.5 * t;
+    let lr = lr - t;
     let steps = ((f64::from(segments) * turns).ceil() as usize).max(8);
     let ri = ro - w;
     let sections: Vec<Vec<Vec3>> = (0..=steps)

@@ -50,7 +50,12 @@ fn assert_pruning_exact(m: &Model, backend: BackendKind, steps: usize, what: &st
             assert_eq!(bits(&a.state.w), bits(&b.state.w), "{at}: spins");
             assert_eq!(bits(&a.state.f), bits(&b.state.f), "{at}: forces");
             assert_eq!(bits(&a.state.t), bits(&b.state.t), "{at}: torques");
-            assert_eq!(a.stats(), b.stats(), "{at}: counters");
+            // the ledger's losses are one of the pruned parts (no wall moves here)
+            let counters = |s: mixdem::dynamics::StepStats| mixdem::dynamics::StepStats {
+                loss: Default::default(),
+                ..s
+            };
+            assert_eq!(counters(a.stats()), counters(b.stats()), "{at}: counters");
         }
     }
     assert!(
@@ -187,7 +192,8 @@ fn needs_follow_the_rules() {
             "rolling resistance",
             "loading-history bookkeeping (largest overlap)",
             "mesh contact",
-            "particle snapshots"
+            "particle snapshots",
+            "grain–grain contact losses (the dissipation columns of energy.csv)"
         ]
     );
     // pruning off: everything the laws name, and rotation
@@ -276,9 +282,18 @@ fn needs_follow_the_rules() {
         whats,
         [
             "rolling resistance",
-            "loading-history bookkeeping (largest overlap)"
+            "loading-history bookkeeping (largest overlap)",
+            "grain–grain contact losses (the dissipation columns of energy.csv)"
         ]
     );
+    // a wall that moves: the ledger sums the losses
+    let mut moving = mesh_wall();
+    moving.motion = Some(mixdem::model::Motion::Translation {
+        velocity_m_s: mixdem::math::Vec3::new(0.0, 0.0, 0.1),
+        start_s: 0.0,
+    });
+    m.walls.push(moving);
+    assert!(Needs::of(&m).losses);
 }
 
 /// `mixdem run` lists the skipped parts in run.json (none of the pruned ones with
@@ -334,7 +349,8 @@ fn run_json_lists_what_was_skipped() {
             "rolling resistance",
             "rotation",
             "loading-history bookkeeping (largest overlap)",
-            "mesh contact"
+            "mesh contact",
+            "grain–grain contact losses (the dissipation columns of energy.csv)"
         ]
     );
     assert_eq!(

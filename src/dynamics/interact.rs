@@ -361,4 +361,6 @@ pub struct Interactions {
     /// Apply the start/end-of-contact impulse correction (off for the initial
     /// evaluation, whose forces are not integrated across a step).
     pub correct_edges: bool,
+    /// Sum the grain–grain contacts' losses into the ledger (`run::Needs::losses`).
+    pub losses: bool,
 }

@@ -123,7 +123,11 @@ pub const KINDS: &[Kind] = &[
                 "outer radius of the ribbon (263 mm diameter)",
             ),
             ("ribbon_width_m", 0.0255, "radial width of the ribbon"),
-            ("ribbon_length_m", 0.276, "overall length of the ribbon (its thickness included)"),
+            (
+                "ribbon_length_m",
+                0.276,
+                "overall length of the ribbon (its thickness included)",
+            ),
             ("ribbon_thickness_m", 0.005, "thickness of the ribbon"),
             ("turns", 1.0, "turns of the ribbon over its length"),
             ("shaft_radius_m", 0.0125, "shaft radius"),

@@ -52,6 +52,9 @@ pub struct Needs {
     pub meshes: bool,
     /// Particle snapshots at every output.
     pub particles: bool,
+    /// The energy ledger's grain–grain contact losses (the dissipation columns of
+    /// `energy.csv`): wanted where walls drive the grains (a power balance to close).
+    pub losses: bool,
 }
 
 /// One part a run skips, and why (listed in run.json).
@@ -77,6 +80,10 @@ impl Needs {
             tangential,
             rolling,
             rotation: tangential || rolling,
+            losses: model.walls.iter().any(|w| {
+                w.motion.is_some()
+                    || matches!(w.shape, WallShape::Cylinder { angular_velocity_rad_s, .. } if angular_velocity_rad_s != 0.0)
+            }),
             ..Self::unpruned(model)
         }
     }
@@ -93,6 +100,7 @@ impl Needs {
                 .iter()
                 .any(|w| matches!(w.shape, WallShape::Mesh { .. })),
             particles: model.control.write_particles,
+            losses: true,
         }
     }
 
@@ -150,6 +158,11 @@ impl Needs {
                 self.particles,
                 "particle snapshots",
                 "run.particles is false".to_string(),
+            ),
+            (
+                self.losses,
+                "grain–grain contact losses (the dissipation columns of energy.csv)",
+                "no wall moves: nothing drives the grains, no power balance to close".to_string(),
             ),
         ];
         items

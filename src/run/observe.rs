@@ -221,20 +221,27 @@ impl<'m> Observers<'m> {
         let parts: Vec<f64> = (0..4).map(|k| (l1[k] - l0[k]) / dt).collect();
         let dissipated: f64 = l1.iter().sum();
         let balance = energy - self.state.e0_j - w1 + dissipated;
-        self.table(
-            1,
-            &format!(
-                "{t:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{w1:e},{dissipated:e},{balance:e}",
-                s.ke_trans() + s.ke_rot(),
-                s.pe_grav(self.model.gravity),
-                (w1 - w0) / dt,
-                parts.iter().sum::<f64>(),
-                parts[0],
-                parts[1],
-                parts[2],
-                parts[3],
-            ),
-        )
+        let head = format!(
+            "{t:e},{:e},{:e},{:e}",
+            s.ke_trans() + s.ke_rot(),
+            s.pe_grav(self.model.gravity),
+            (w1 - w0) / dt
+        );
+        // without the grain–grain losses (no wall moves: `run::Needs::losses`) the
+        // dissipation columns stay empty rather than show the wall contacts' share alone
+        if !sim.interactions.losses {
+            return self.table(1, &format!("{head},,,,,,{w1:e},,"));
+        }
+        let p = &parts;
+        let row = format!(
+            "{head},{:e},{:e},{:e},{:e},{:e},{w1:e},{dissipated:e},{balance:e}",
+            p.iter().sum::<f64>(),
+            p[0],
+            p[1],
+            p[2],
+            p[3]
+        );
+        self.table(1, &row)
     }
 
     fn mixing_rows(&mut self, t: f64, sim: &Simulation) -> Result<(), OutputError> {

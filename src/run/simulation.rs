@@ -43,6 +43,7 @@ impl Simulation {
             stats: StepStats::default(),
             dt,
             correct_edges: false,
+            losses: needs.losses,
         };
         let mut sim = Simulation {
             state: GrainState::new(model),

@@ -213,7 +213,7 @@ pub(super) fn cross_chunk(
     s: &GrainState,
     laws: &PairTable,
     dt: f64,
-    correct: bool,
+    (correct, losses): (bool, bool),
 ) -> StepStats {
     let mut st = StepStats::default();
     let mut m = 0;
@@ -229,7 +229,7 @@ pub(super) fn cross_chunk(
                     };
                     st.grain_contacts += 1;
                     st.overlap(ov, [e.i, e.j]);
-                    if correct {
+                    if correct && losses {
                         st.loss.add(&p.loss, dt);
                     }
                 }
@@ -256,7 +256,7 @@ pub(super) fn gather_chunk(
     s: &GrainState,
     laws: &PairTable,
     dt: f64,
-    correct: bool,
+    (correct, losses): (bool, bool),
 ) -> StepStats {
     let e_lo = idx.own[g_lo] as usize;
     let mut st = StepStats::default();
@@ -296,7 +296,7 @@ pub(super) fn gather_chunk(
             ic[j] -= p.impulse_i;
             st.grain_contacts += 1;
             st.overlap(ov, [e.i, e.j]);
-            if correct {
+            if correct && losses {
                 st.loss.add(&p.loss, dt);
             }
         }
@@ -377,7 +377,7 @@ pub(super) fn pairs_chunked(
     imp: &mut [Vec3],
     laws: &PairTable,
     dt: f64,
-    correct: bool,
+    flags: (bool, bool),
     n_chunks: usize,
 ) -> StepStats {
     let lay = Layout::new(list, n_chunks);
@@ -397,7 +397,7 @@ pub(super) fn pairs_chunked(
         .into_par_iter()
         .zip(split_at(out, cuts_o).into_par_iter())
         .enumerate()
-        .map(|(c, (hc, os))| cross_chunk(es_of(c), hc, os, bounds[c + 1], s, laws, dt, correct))
+        .map(|(c, (hc, os))| cross_chunk(es_of(c), hc, os, bounds[c + 1], s, laws, dt, flags))
         .reduce(StepStats::default, StepStats::merge);
     // 3. each chunk: cross pairs where its grains are second, then its own entries
     let out: &[CrossOut] = out;
@@ -409,7 +409,7 @@ pub(super) fn pairs_chunked(
         .enumerate()
         .map(|(c, (((hc, fc), tc), ic))| {
             let g = (bounds[c], bounds[c + 1]);
-            gather_chunk(es_of(c), hc, fc, tc, ic, g, idx, out, s, laws, dt, correct)
+            gather_chunk(es_of(c), hc, fc, tc, ic, g, idx, out, s, laws, dt, flags)
         })
         .reduce(StepStats::default, StepStats::merge);
     cross_stats.merge(chunk_stats)

@@ -294,7 +294,7 @@ impl<S: Search> Engine<S> {
                 s.impulse[j] -= p.impulse_i;
                 stats.grain_contacts += 1;
                 stats.overlap(o, [e.i, e.j]);
-                if correct {
+                if correct && ia.losses {
                     stats.loss.add(&p.loss, dt);
                 }
             }
@@ -306,7 +306,7 @@ impl<S: Search> Engine<S> {
     /// Several threads: walls per grain, then the pairs in grain chunks (`chunked.rs`);
     /// bit-identical to [`Self::forces_serial`].
     fn forces_parallel(&mut self, s: &mut GrainState, ia: &mut Interactions) {
-        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        let (dt, correct, laws, losses) = (ia.dt, ia.correct_edges, &ia.laws, ia.losses);
         let n_chunks = 4 * self.threads();
         let Engine {
             search,
@@ -357,7 +357,15 @@ impl<S: Search> Engine<S> {
             }
             let st: &GrainState = s;
             let pair_stats = chunked::pairs_chunked(
-                list, st, &mut f, &mut t, &mut imp, laws, dt, correct, n_chunks,
+                list,
+                st,
+                &mut f,
+                &mut t,
+                &mut imp,
+                laws,
+                dt,
+                (correct, losses),
+                n_chunks,
             );
             s.f = f;
             s.t = t;

@@ -171,6 +171,7 @@ impl<S: Search> Engine<S> {
         let near_slots = Parts::new(near.slots);
         let near_loads = Parts::new(near.loads);
         let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
+        let flags = (correct, ia.losses);
         let base_step = *base_step;
         let n = s.len();
         let mut f = std::mem::take(&mut s.f);
@@ -386,7 +387,7 @@ impl<S: Search> Engine<S> {
                         // SAFETY: a chunk's cross outputs, claimed once
                         let os = unsafe { out.get(out_range(c)) };
                         let (es, h, g_hi) = (&entries[r.clone()], hist(r), lay.bounds[c + 1]);
-                        mine = mine.merge(cross_chunk(es, h, os, g_hi, st, laws, dt, correct));
+                        mine = mine.merge(cross_chunk(es, h, os, g_hi, st, laws, dt, flags));
                     }
                     m.barrier.wait();
                     // 4. gather the claimed chunks
@@ -400,7 +401,7 @@ impl<S: Search> Engine<S> {
                         let r = lay.entries(c, n_entries);
                         let (es, h, gs) = (&entries[r.clone()], hist(r), (g.start, g.end));
                         mine = mine.merge(gather_chunk(
-                            es, h, fc, tc, ic, gs, idx, outs, st, laws, dt, correct,
+                            es, h, fc, tc, ic, gs, idx, outs, st, laws, dt, flags,
                         ));
                         bad |= stop.is_some() && not_finite(g, st, fc, tc, ic);
                     }

@@ -121,6 +121,11 @@ impl<'m> Observers<'m> {
         } else {
             snaps.times_s.clone()
         };
+        if resumed.is_none() {
+            // a new run in an old folder: the old run's frames would pass for this one's
+            clear_frames(&dir.join("png"), "snapshot_", ".png");
+            clear_frames(&dir.join("vtk"), "", ".vtp");
+        }
         if !snapshot_times.is_empty() {
             std::fs::create_dir_all(dir.join("png")).map_err(|e| OutputError::new(dir, e))?;
         }
@@ -431,6 +436,19 @@ impl<'m> Observers<'m> {
     /// kinetic energy, against time (`png/*.png`).
     pub fn plots(&self) -> Result<(), crate::output::plot::PlotError> {
         super::observe_plots::write(&self.dir, self.model)
+    }
+}
+
+/// Remove the files of `dir` named `prefix…suffix` (a missing folder is fine).
+fn clear_frames(dir: &Path, prefix: &str, suffix: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with(prefix) && name.ends_with(suffix) {
+            let _ = std::fs::remove_file(e.path());
+        }
     }
 }
 

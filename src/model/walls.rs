@@ -66,6 +66,24 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// The wall's angular velocity at `t` (rad/s): its motion's and a cylinder's own spin
+    /// (carried round by the motion). The engine's `EngineWall::spin` is the same, from the
+    /// pose it has already computed for the step.
+    pub fn angular_velocity(&self, t: f64) -> Vec3 {
+        let own = match self.shape {
+            WallShape::Cylinder {
+                axis,
+                angular_velocity_rad_s,
+                ..
+            } => axis * angular_velocity_rad_s,
+            _ => Vec3::ZERO,
+        };
+        match self.motion {
+            Some(m) => m.pose(t).dir_to_world(own) + m.angular_velocity(t),
+            None => own,
+        }
+    }
+
     /// The fixed point the wall's torque is taken about (m): its rotation's point, else a
     /// cylinder's base, else the origin.
     pub fn reference_point(&self) -> Vec3 {

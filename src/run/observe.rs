@@ -190,7 +190,7 @@ impl<'m> Observers<'m> {
             let torque = (now.angular_impulse() - before.angular_impulse()) / dt;
             let power = (now.work() - before.work()) / dt;
             let axis = wall.torque_axis();
-            let omega = axis.map_or(0.0, |a| wall_omega(wall, t).dot(a));
+            let omega = axis.map_or(0.0, |a| wall.angular_velocity(t).dot(a));
             let about = axis.map_or(String::new(), |a| format!("{:e}", torque.dot(a)));
             self.table(
                 0,
@@ -307,7 +307,7 @@ impl<'m> Observers<'m> {
                 .model
                 .walls
                 .iter()
-                .map(|w| wall_omega(w, t).dot(a.direction))
+                .map(|w| w.angular_velocity(t).dot(a.direction))
                 .find(|w| *w != 0.0)
                 .unwrap_or(0.0);
             if let Some(dr) = drum_state(a, omega, self.model.gravity, &s.x, &s.mass, &present) {
@@ -450,20 +450,6 @@ fn clear_frames(dir: &Path, prefix: &str, suffix: &str) {
             let _ = std::fs::remove_file(e.path());
         }
     }
-}
-
-/// A wall's angular velocity at `t` (rad/s): its motion's and a cylinder's own spin.
-fn wall_omega(w: &crate::model::Wall, t: f64) -> Vec3 {
-    let own = match w.shape {
-        WallShape::Cylinder {
-            axis,
-            angular_velocity_rad_s,
-            ..
-        } => axis * angular_velocity_rad_s,
-        _ => Vec3::ZERO,
-    };
-    let pose = w.motion.map_or(crate::model::Pose::IDENTITY, |m| m.pose(t));
-    pose.dir_to_world(own) + w.motion.map_or(Vec3::ZERO, |m| m.angular_velocity(t))
 }
 
 /// Grains (not removed) whose coordinate `a` is below the median.

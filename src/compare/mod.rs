@@ -17,7 +17,7 @@ pub mod external;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::measure::{coordination, packing_fraction};
+use crate::measure::{coordination, coordination_apart, packing_fraction};
 use crate::model::Model;
 use crate::output::{OutputError, write_atomic};
 use crate::run::driver::make_backend;
@@ -243,7 +243,7 @@ fn row(sims: &[Simulation; 2], d: f64) -> CompareRow {
         rms_dev_over_d: rms_over_d(sims, d),
         ke_j: [0, 1].map(|k| st(k).ke_trans() + st(k).ke_rot()),
         contacts: [0, 1].map(|k| sims[k].stats().grain_contacts),
-        coordination: [0, 1].map(|k| coordination(&st(k).x, &st(k).radius)),
+        coordination: [0, 1].map(|k| coordination_apart(&st(k).x, &st(k).radius, &st(k).clump)),
         packing: [0, 1].map(pack),
     }
 }

@@ -63,6 +63,7 @@ impl VelocityVerlet {
             .with_min_len(piece)
             .for_each(|(((x, v), vp), (f, m))| self.drift(x, v, vp, *f, *m));
         if !self.spins() {
+            self.clumps_kick_drift(s);
             return;
         }
         s.w.par_iter_mut()
@@ -77,6 +78,7 @@ impl VelocityVerlet {
             .for_each(|(((w, wp), q), ((t, inertia), locked))| {
                 self.drift_spin(w, wp, q, *t, *inertia, *locked)
             });
+        self.clumps_kick_drift(s);
     }
 
     /// Whether the rotational loops run (`rotation` or `track_orientation`).
@@ -190,6 +192,7 @@ impl VelocityVerlet {
         s.step += 1;
         s.time = s.step as f64 * self.dt;
         if !self.spins() {
+            self.clumps_kick(s);
             return;
         }
         s.w.par_iter_mut()
@@ -200,5 +203,6 @@ impl VelocityVerlet {
             )
             .with_min_len(piece)
             .for_each(|(w, ((t, inertia), locked))| self.kick_spin(w, *t, *inertia, *locked));
+        self.clumps_kick(s);
     }
 }

@@ -1,7 +1,8 @@
 //! The dynamic state of all grains, struct-of-arrays, indexed by grain id.
 
+use super::clumps::{Clumps, grain_clumps};
 use crate::math::{Quat, Vec3};
-use crate::model::Model;
+use crate::model::{Model, NO_CLUMP};
 
 /// Dynamic state of every grain.
 ///
@@ -16,9 +17,11 @@ pub struct GrainState {
     pub step: u64,
     /// Radius (m).
     pub radius: Vec<f64>,
-    /// Mass (kg).
+    /// Mass (kg); a clump's spheres carry the clump's mass (the mass the contact laws see,
+    /// as in LIGGGHTS' multisphere).
     pub mass: Vec<f64>,
-    /// Moment of inertia of a solid sphere, (2/5) m r² (kg m²).
+    /// Moment of inertia of a solid sphere, (2/5) m r² (kg m²); a clump's spheres carry
+    /// the mean of its principal moments (for the rolling laws' inertia only).
     pub inertia: Vec<f64>,
     /// Material id.
     pub material: Vec<u16>,
@@ -50,6 +53,10 @@ pub struct GrainState {
     pub removed: Vec<bool>,
     /// How many grains are removed.
     pub removed_count: usize,
+    /// The clump of each grain ([`NO_CLUMP`] for a free sphere).
+    pub clump: Vec<u32>,
+    /// The clumps' rigid-body state (`dynamics::clumps`).
+    pub clumps: Clumps,
 }
 
 impl GrainState {
@@ -57,15 +64,27 @@ impl GrainState {
     pub fn new(model: &Model) -> Self {
         let g = &model.grains;
         let n = g.len();
-        let mass: Vec<f64> = (0..n)
+        let mut mass: Vec<f64> = (0..n)
             .map(|i| {
                 let rho = model.materials[g.material[i] as usize].density_kg_m3;
                 rho * 4.0 / 3.0 * std::f64::consts::PI * g.radius[i].powi(3)
             })
             .collect();
-        let inertia = (0..n)
+        let mut inertia: Vec<f64> = (0..n)
             .map(|i| 0.4 * mass[i] * g.radius[i] * g.radius[i])
             .collect();
+        let clumps = Clumps::new(g, &model.materials);
+        for c in 0..clumps.len() {
+            for k in clumps.members(c) {
+                mass[k] = clumps.mass[c];
+                inertia[k] = clumps.moments[c].element_sum() / 3.0;
+            }
+        }
+        let mut q = vec![Quat::IDENTITY; n];
+        for c in 0..clumps.len() {
+            let qt = clumps.template_orientation(c);
+            clumps.members(c).for_each(|k| q[k] = qt);
+        }
         // −0.0 components read as +0.0 (adding +0.0 does that and changes nothing else), so
         // that a spin adding a torque of ±0 stays as it is whatever the sign of that zero
         // (what keeps the skips of `run::needs` exact)
@@ -82,7 +101,7 @@ impl GrainState {
             x: g.position.clone(),
             v: g.velocity.clone(),
             w: w.clone(),
-            q: vec![Quat::IDENTITY; n],
+            q,
             v_pred: g.velocity.clone(),
             w_pred: w,
             f: vec![Vec3::ZERO; n],
@@ -90,7 +109,37 @@ impl GrainState {
             impulse: vec![Vec3::ZERO; n],
             removed: vec![false; n],
             removed_count: 0,
+            clump: grain_clumps(g),
+            clumps,
         }
+    }
+
+    /// Whether grains `i` and `j` are spheres of one clump (no contact between them).
+    #[inline]
+    pub fn same_clump(&self, i: usize, j: usize) -> bool {
+        let c = self.clump[i];
+        c != NO_CLUMP && c == self.clump[j]
+    }
+
+    /// Whether grain `i` is a free sphere (of no clump).
+    #[inline]
+    pub fn free(&self, i: usize) -> bool {
+        self.clump[i] == NO_CLUMP
+    }
+
+    /// Grain `i`'s own share of the mass (kg): its mass, or its clump's mass over the
+    /// clump's spheres.
+    pub fn mass_share(&self, i: usize) -> f64 {
+        match self.clump[i] {
+            NO_CLUMP => self.mass[i],
+            c => self.mass[i] / self.clumps.count[c as usize] as f64,
+        }
+    }
+
+    /// The present clumps.
+    fn present_clumps(&self) -> impl Iterator<Item = usize> + '_ {
+        let cl = &self.clumps;
+        (0..cl.len()).filter(|&c| self.present(cl.first[c] as usize))
     }
 
     /// Whether grain `i` takes part in the scene (has not left it through a sink).
@@ -110,14 +159,23 @@ impl GrainState {
         }
     }
 
-    /// Remove every present grain whose centre is below `z` (m), a sink; returns the mass
-    /// removed (kg).
+    /// Remove every present grain whose centre is below `z` (m), a sink, and every clump
+    /// whose centre of mass is (with all its spheres); returns the mass removed (kg).
     pub fn remove_below(&mut self, z: f64) -> f64 {
         let mut mass = 0.0;
         for i in 0..self.len() {
-            if self.present(i) && self.x[i].z < z {
+            if self.free(i) && self.present(i) && self.x[i].z < z {
                 self.remove(i);
                 mass += self.mass[i];
+            }
+        }
+        for c in 0..self.clumps.len() {
+            let members = self.clumps.members(c);
+            if self.present(members.start) && self.clumps.x[c].z < z {
+                members.for_each(|k| self.remove(k));
+                self.clumps.v[c] = Vec3::ZERO;
+                self.clumps.l[c] = Vec3::ZERO;
+                mass += self.clumps.mass[c];
             }
         }
         mass
@@ -138,24 +196,43 @@ impl GrainState {
         self.x.is_empty()
     }
 
-    /// Translational kinetic energy Σ ½ m v² (J).
-    pub fn ke_trans(&self) -> f64 {
-        self.present_grains()
-            .map(|i| 0.5 * self.mass[i] * self.v[i].length_squared())
-            .sum()
+    /// The present free spheres (of no clump).
+    fn present_free(&self) -> impl Iterator<Item = usize> + '_ {
+        self.present_grains().filter(|&i| self.free(i))
     }
 
-    /// Rotational kinetic energy Σ ½ I ω² (J).
+    /// Translational kinetic energy Σ ½ m v² (J), of free spheres and clumps.
+    pub fn ke_trans(&self) -> f64 {
+        let cl = &self.clumps;
+        self.present_free()
+            .map(|i| 0.5 * self.mass[i] * self.v[i].length_squared())
+            .sum::<f64>()
+            + self
+                .present_clumps()
+                .map(|c| 0.5 * cl.mass[c] * cl.v[c].length_squared())
+                .sum::<f64>()
+    }
+
+    /// Rotational kinetic energy Σ ½ I ω² of free spheres and Σ ½ ω·L of clumps (J).
     pub fn ke_rot(&self) -> f64 {
-        self.present_grains()
+        self.present_free()
             .map(|i| 0.5 * self.inertia[i] * self.w[i].length_squared())
-            .sum()
+            .sum::<f64>()
+            + self
+                .present_clumps()
+                .map(|c| self.clumps.ke_rot(c))
+                .sum::<f64>()
     }
 
     /// Gravitational potential energy −Σ m g·x (J), zero at the origin.
     pub fn pe_grav(&self, gravity: Vec3) -> f64 {
-        self.present_grains()
+        let cl = &self.clumps;
+        self.present_free()
             .map(|i| -self.mass[i] * gravity.dot(self.x[i]))
-            .sum()
+            .sum::<f64>()
+            + self
+                .present_clumps()
+                .map(|c| -cl.mass[c] * gravity.dot(cl.x[c]))
+                .sum::<f64>()
     }
 }

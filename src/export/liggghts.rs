@@ -124,7 +124,7 @@ fn data_file(model: &Model, lo: [f64; 3], hi: [f64; 3]) -> String {
 ///
 /// Refused (with the field or wall named): normal laws other than Hertz/Hertz–Mindlin,
 /// tangential laws other than Mindlin/none, planes that are not axis-aligned, cylinders
-/// whose axis is not +z, rotation-locked grains, and pairs whose damping LIGGGHTS's
+/// whose axis is not +z, rotation-locked grains, clumps, and pairs whose damping LIGGGHTS's
 /// β cannot reach.
 pub fn export_liggghts(
     model: &Model,
@@ -139,6 +139,14 @@ pub fn export_liggghts(
         return Err(ExportError::RotationLocked {
             count: g.rotation_locked.iter().filter(|&&l| l).count(),
             first,
+        });
+    }
+    if !g.clumps.is_empty() {
+        return Err(ExportError::UnsupportedLaw {
+            field: "grains.clumps",
+            found: format!("{} clumps", g.clumps.len()),
+            fix: "LIGGGHTS needs its multisphere package (not in the Debian build) for \
+                  clumps; export a scene of spheres",
         });
     }
     let mut notes = Vec::new();

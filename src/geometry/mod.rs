@@ -8,4 +8,5 @@ pub mod mesh_io;
 pub mod mixers;
 pub mod shapes;
 pub mod triangle;
+pub mod union_mass;
 pub mod walls;

@@ -69,6 +69,16 @@ pub fn packing_fraction(x: &[Vec3], r: &[f64]) -> Option<f64> {
 
 /// Mean number of touching neighbours per grain, 2 C / N, with C the overlapping pairs.
 pub fn coordination(x: &[Vec3], r: &[f64]) -> f64 {
+    coordination_apart(x, r, &[])
+}
+
+/// [`coordination`] of grains in `groups` (a clump's spheres): two spheres of one group
+/// other than `NO_CLUMP` are not a contact (they overlap by design). An empty `groups`
+/// puts each grain in its own.
+pub fn coordination_apart(x: &[Vec3], r: &[f64], groups: &[u32]) -> f64 {
+    let apart = |i: usize, j: usize| {
+        groups.is_empty() || groups[i] == crate::model::NO_CLUMP || groups[i] != groups[j]
+    };
     if x.is_empty() {
         return 0.0;
     }
@@ -78,7 +88,7 @@ pub fn coordination(x: &[Vec3], r: &[f64]) -> f64 {
     for i in 0..x.len() {
         grid.for_each_near(x[i], |j| {
             let j = j as usize;
-            if j > i {
+            if j > i && apart(i, j) {
                 let s = r[i] + r[j];
                 if (x[j] - x[i]).length_squared() < s * s {
                     pairs += 1;

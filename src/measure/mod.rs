@@ -7,4 +7,4 @@ pub mod dispersion;
 pub mod drum;
 pub mod mixing;
 
-pub use bulk::{BulkRegion, coordination, packing_fraction};
+pub use bulk::{BulkRegion, coordination, coordination_apart, packing_fraction};

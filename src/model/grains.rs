@@ -1,6 +1,7 @@
 //! The grains of a run: one struct of arrays, indexed by grain id.
 
-use crate::math::Vec3;
+use super::clumps::{ClumpSet, NO_CLUMP};
+use crate::math::{Quat, Vec3};
 
 /// A species label (for mixing measures and colouring).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -26,6 +27,10 @@ pub struct GrainSet {
     pub angular_velocity: Vec<Vec3>,
     /// Rotation held fixed (ω stays at its initial value), e.g. for a block-like test grain.
     pub rotation_locked: Vec<bool>,
+    /// The clump each grain belongs to ([`NO_CLUMP`] for a free sphere).
+    pub clump: Vec<u32>,
+    /// The clumps: their templates and initial rigid-body state.
+    pub clumps: ClumpSet,
 }
 
 impl GrainSet {
@@ -55,5 +60,39 @@ impl GrainSet {
         self.velocity.push(velocity);
         self.angular_velocity.push(Vec3::ZERO);
         self.rotation_locked.push(false);
+        self.clump.push(NO_CLUMP);
+    }
+
+    /// Append a clump of template `template` (an index into `clumps.templates`) with its
+    /// centre of mass at `centre`, turned by `orientation`, moving with `velocity` and
+    /// `spin`: its spheres become grains, each with the rigid body's velocity at its centre.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_clump(
+        &mut self,
+        template: u16,
+        material: u16,
+        species: u16,
+        centre: Vec3,
+        orientation: Quat,
+        velocity: Vec3,
+        spin: Vec3,
+    ) {
+        let c = self.clumps.len() as u32;
+        let first = self.len() as u32;
+        let t = &self.clumps.templates[template as usize];
+        let placed: Vec<(Vec3, f64)> = t.placed(centre, orientation).collect();
+        for (p, r) in placed {
+            self.push(r, material, species, p, velocity + spin.cross(p - centre));
+            let k = self.len() - 1;
+            self.angular_velocity[k] = spin;
+            self.clump[k] = c;
+        }
+        let cl = &mut self.clumps;
+        cl.template.push(template);
+        cl.first.push(first);
+        cl.position.push(centre);
+        cl.orientation.push(orientation);
+        cl.velocity.push(velocity);
+        cl.angular_velocity.push(spin);
     }
 }

@@ -4,12 +4,14 @@
 //! what a backend is built from. Everything is in SI units. Nothing here knows about JSON
 //! (that is `scenario/`) or about Rapier (that is `backend/`).
 
+pub mod clumps;
 mod grains;
 mod laws;
 mod measures;
 mod motion;
 mod walls;
 
+pub use clumps::{ClumpSet, ClumpTemplate, NO_CLUMP};
 pub use grains::{GrainSet, Species};
 pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
 pub use measures::{Coloring, Measures, MixingSpec, Snapshots, Tracer, VesselAxis, View};

@@ -14,6 +14,6 @@ pub mod vtk;
 
 pub use atomic::{OutputError, write_atomic};
 pub use background::BackgroundWriter;
-pub use particles::{particles_csv, write_particles};
+pub use particles::{clump_id, particles_csv, write_particles};
 pub use summary::{SummaryRow, SummaryWriter};
 pub use table::Table;

@@ -1,5 +1,6 @@
 //! ParaView files: grains as VTK PolyData points (`vtk/particles_NNNNNN.vtp`, with
-//! radius, velocity, species and id arrays; show them with the Point Gaussian
+//! radius, velocity, species and id arrays, and the clump of each where the scene has
+//! clumps: one point, hence one glyph, per sphere of a clump; show them with the Point Gaussian
 //! representation or a sphere glyph scaled by `radius_m`), the walls' triangles at their
 //! pose of the same time (`vtk/walls_NNNNNN.vtp`), and `.pvd` time series that open as
 //! one animation. ASCII XML (format 0.1), readable by ParaView and by VTK's
@@ -21,6 +22,9 @@ pub struct Points<'a> {
     pub species: &'a [u16],
     /// Grain ids.
     pub id: &'a [u32],
+    /// The clump of each grain (−1 for a free sphere); None: a scene without clumps, and
+    /// no `clump` array.
+    pub clump: Option<&'a [i64]>,
 }
 
 fn vectors(out: &mut String, name: &str, v: &[Vec3]) {
@@ -59,6 +63,9 @@ pub fn particles_vtp(p: &Points<'_>) -> String {
     vectors(&mut out, "velocity_m_s", p.v);
     scalars(&mut out, "Int32", "species", p.species);
     scalars(&mut out, "Int32", "id", p.id);
+    if let Some(c) = p.clump {
+        scalars(&mut out, "Int64", "clump", c);
+    }
     out.push_str("</PointData>\n<Points>\n");
     vectors(&mut out, "Points", p.x);
     out.push_str("</Points>\n<Verts>\n");
@@ -121,12 +128,14 @@ mod tests {
             v: &[Vec3::Z, Vec3::ZERO],
             species: &[0, 1],
             id: &[0, 1],
+            clump: Some(&[-1, 4]),
         });
         for name in [
             "radius_m",
             "velocity_m_s",
             "species",
             "id",
+            "clump",
             "connectivity",
             "offsets",
         ] {

@@ -27,7 +27,7 @@ use crate::measure::mixing::lacey;
 use crate::model::{Coloring, Model, Tracer, WallShape};
 use crate::output::render::{SPECIES_COLOURS, Scene, cool_warm, write_snapshot};
 use crate::output::vtk::{Points, particles_vtp, pvd, triangles_vtp};
-use crate::output::{BackgroundWriter, OutputError, Table};
+use crate::output::{BackgroundWriter, OutputError, Table, clump_id};
 
 /// The tables, in the order of [`ObserverState::bytes`].
 const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
@@ -357,12 +357,15 @@ impl<'m> Observers<'m> {
                 let (x, v) = (pick(&|i| s.x[i]), pick(&|i| s.v[i]));
                 let radius: Vec<f64> = ids.iter().map(|&i| s.radius[i as usize]).collect();
                 let species: Vec<u16> = ids.iter().map(|&i| s.species[i as usize]).collect();
+                let clump: Option<Vec<i64>> = (!s.clumps.is_empty())
+                    .then(|| ids.iter().map(|&i| clump_id(s, i as usize)).collect());
                 let doc = particles_vtp(&Points {
                     x: &x,
                     radius: &radius,
                     v: &v,
                     species: &species,
                     id: &ids,
+                    clump: clump.as_deref(),
                 });
                 let vtk = self.dir.join("vtk");
                 writer.write(vtk.join(format!("particles_{k:06}.vtp")), doc.into_bytes())?;

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 pub use super::file_choice::{
     AutoKeyword, AxisName, DtChoice, SpeciesChoice, SpeciesRuleSpec, SplitSpec,
 };
+pub use super::file_clumps::{BuiltinClumpSpec, ClumpSpec, ClumpSphereSpec, RodClumpSpec};
 pub use super::file_grains::{
     Arrangement, BoxRegionSpec, CylinderRegionSpec, ExplicitGrainSpec, FractionBasis,
     GrainSourceSpec, RegionSpec, SizeSpec,
@@ -55,6 +56,10 @@ pub struct ScenarioFile {
     /// Species labels (for mixing measures and colouring), unique. Default `["default"]`.
     #[serde(default = "default_species")]
     pub species: Vec<String>,
+    /// Clump templates (rigid clumps of overlapping spheres), referred to by name from
+    /// grain sources. Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub clumps: Vec<ClumpSpec>,
     /// Grain sources, created in order (grain ids follow this order). At least one grain
     /// in total. Grains of different sources must not overlap.
     pub grains: Vec<GrainSourceSpec>,

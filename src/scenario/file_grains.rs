@@ -4,7 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::file::{SpeciesChoice, Vec3Spec};
+use super::file::{RotationSpec, SpeciesChoice, Vec3Spec};
 
 /// One source of grains: either a `fill` of a region or an `explicit` list. Exactly one of
 /// the two must be given. Each source draws its random numbers from its own stream derived
@@ -20,6 +20,13 @@ pub struct GrainSourceSpec {
     pub explicit: Option<Vec<ExplicitGrainSpec>>,
     /// Material name of the grains.
     pub material: String,
+    /// Make clumps of this template (a name from `clumps`) instead of spheres. A fill then
+    /// places them with uniformly random orientations and takes no `size`: each clump
+    /// fills the place of its bounding sphere (the smallest about its centre of mass that
+    /// holds it), so no two overlap; explicit grains give the centre of mass as
+    /// `position_m`, an optional `orientation` and no `diameter_m`. Default: spheres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clump: Option<String>,
     /// Fill only: how grains are placed. Default `"lattice"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arrangement: Option<Arrangement>,
@@ -155,10 +162,15 @@ pub enum FractionBasis {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ExplicitGrainSpec {
-    /// Centre position (m).
+    /// Centre position (m); a clump's centre of mass.
     pub position_m: Vec3Spec,
-    /// Diameter (m), > 0.
-    pub diameter_m: f64,
+    /// Diameter (m), > 0. Required for a sphere; not given for a clump.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// A clump's orientation: the rotation of its template's frame. Default: none (the
+    /// template as written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<RotationSpec>,
     /// Initial velocity (m/s). Default: the source's `velocity_m_s`, else zero.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_m_s: Option<Vec3Spec>,

@@ -5,11 +5,13 @@ use crate::math::{Rng, Vec3};
 use crate::model::{GrainSet, Material, Wall};
 
 use super::ScenarioError;
-use super::file::{Arrangement, GrainSourceSpec, RegionSpec, ScenarioFile, SpeciesChoice};
+use super::file::{
+    Arrangement, GrainSourceSpec, RegionSpec, ScenarioFile, SizeSpec, SpeciesChoice,
+};
 use super::fill::{self, FillError, MAX_GRAINS, TOUCH_TOL};
-use super::grain_rules;
 use super::overlaps::{self, Origin};
 use super::validate::{Ctx, num};
+use super::{clumps, grain_rules};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -24,6 +26,14 @@ pub(crate) fn build(
 ) -> Result<GrainSet> {
     let material_names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
     let mut set = GrainSet::default();
+    set.clumps.templates = clumps::templates(cx, &file.clumps)?;
+    let template_names: Vec<String> = set
+        .clumps
+        .templates
+        .iter()
+        .map(|t| t.name.clone())
+        .collect();
+    let template_names: Vec<&str> = template_names.iter().map(String::as_str).collect();
     let mut origins: Vec<Origin> = Vec::new();
     for (s, src) in file.grains.iter().enumerate() {
         let base = format!("grains[{s}]");
@@ -33,6 +43,27 @@ pub(crate) fn build(
             &material_names,
             "material",
         )?;
+        let template = match &src.clump {
+            Some(name) => {
+                let field = format!("{base}.clump");
+                if template_names.is_empty() {
+                    return Err(cx.invalid(
+                        field,
+                        format!("= \"{name}\" names a clump template, but \"clumps\" lists none"),
+                        "add the template to \"clumps\", or remove \"clump\" for spheres",
+                    ));
+                }
+                if src.rotation_locked == Some(true) {
+                    return Err(cx.invalid(
+                        format!("{base}.rotation_locked"),
+                        "is not supported for clumps",
+                        "remove it (a clump's rotation follows from its torques)",
+                    ));
+                }
+                Some(cx.lookup(&field, name, &template_names, "clump template")?)
+            }
+            None => None,
+        };
         let first = set.len();
         match (&src.fill, &src.explicit) {
             (Some(_), Some(_)) => {
@@ -54,30 +85,62 @@ pub(crate) fn build(
                     .run
                     .seed
                     .wrapping_add((s as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                let mut rng = Rng::new(seed);
+                let bounding = template.map(|t| {
+                    let d = 2.0 * set.clumps.templates[t as usize].bounding_radius();
+                    SizeSpec::Mono { diameter_m: d }
+                });
+                if let (Some(_), Some(_)) = (&bounding, &src.size) {
+                    return Err(cx.invalid(
+                        format!("{base}.size"),
+                        "does not apply to a clump source (its template gives the size)",
+                        "remove it, or scale the template in \"clumps\"",
+                    ));
+                }
+                let size = bounding.as_ref().or(src.size.as_ref());
                 let made = fill_source(
                     cx,
                     &base,
                     src,
+                    size,
                     walls,
                     region,
                     species,
                     set.len(),
-                    &mut Rng::new(seed),
+                    &mut rng,
                 )?;
                 for (k, (p, d, sp)) in made.into_iter().enumerate() {
-                    set.push(0.5 * d, material, sp, p, vec3(src.velocity_m_s));
-                    set.angular_velocity[first + k] = vec3(src.angular_velocity_rad_s);
-                    set.rotation_locked[first + k] = src.rotation_locked.unwrap_or(false);
-                    origins.push(Origin {
+                    let (v, w) = (vec3(src.velocity_m_s), vec3(src.angular_velocity_rad_s));
+                    let before = set.len();
+                    match template {
+                        Some(t) => {
+                            let q = clumps::random_orientation(&mut rng);
+                            set.push_clump(t, material, sp, p, q, v, w);
+                        }
+                        None => {
+                            set.push(0.5 * d, material, sp, p, v);
+                            set.angular_velocity[first + k] = w;
+                            set.rotation_locked[first + k] = src.rotation_locked.unwrap_or(false);
+                        }
+                    }
+                    origins.extend((before..set.len()).map(|_| Origin {
                         source: s,
                         index: k,
                         explicit: false,
-                    });
+                    }));
                 }
             }
             (None, Some(list)) => {
-                explicit_source(cx, &base, src, list, material, species, &mut set)?;
-                origins.extend((0..list.len()).map(|index| Origin {
+                let index = explicit_source(
+                    cx,
+                    &base,
+                    src,
+                    list,
+                    (material, template),
+                    species,
+                    &mut set,
+                )?;
+                origins.extend(index.into_iter().map(|index| Origin {
                     source: s,
                     index,
                     explicit: true,
@@ -101,15 +164,17 @@ fn vec3(v: Option<[f64; 3]>) -> Vec3 {
     v.map_or(Vec3::ZERO, Vec3::from_array)
 }
 
+/// The explicit grains of a source (clumps of `kind.1` if given); returns the index in
+/// `list` of each grain created.
 fn explicit_source(
     cx: &Ctx,
     base: &str,
     src: &GrainSourceSpec,
     list: &[super::file::ExplicitGrainSpec],
-    material: u16,
+    (material, template): (u16, Option<u16>),
     species: &[&str],
     set: &mut GrainSet,
-) -> Result<()> {
+) -> Result<Vec<usize>> {
     for (key, given) in [
         ("arrangement", src.arrangement.is_some()),
         ("count", src.count.is_some()),
@@ -151,14 +216,54 @@ fn explicit_source(
             "use fewer grains",
         ));
     }
+    let mut index = Vec::with_capacity(list.len());
     for (k, g) in list.iter().enumerate() {
         let field = format!("{base}.explicit[{k}]");
-        let d = cx.positive(&format!("{field}.diameter_m"), g.diameter_m, "the diameter")?;
         let sp = match &g.species {
             Some(n) => cx.lookup(&format!("{field}.species"), n, species, "species")?,
             None => default_species,
         };
         let velocity = g.velocity_m_s.or(src.velocity_m_s);
+        let before = set.len();
+        if let Some(t) = template {
+            if g.diameter_m.is_some() {
+                return Err(cx.invalid(
+                    format!("{field}.diameter_m"),
+                    "does not apply to a clump (its template gives the size)",
+                    "remove it",
+                ));
+            }
+            if g.rotation_locked == Some(true) {
+                return Err(cx.invalid(
+                    format!("{field}.rotation_locked"),
+                    "is not supported for clumps",
+                    "remove it (a clump's rotation follows from its torques)",
+                ));
+            }
+            let q =
+                clumps::orientation(cx, &format!("{field}.orientation"), g.orientation.as_ref())?;
+            let w = vec3(g.angular_velocity_rad_s.or(src.angular_velocity_rad_s));
+            let p = Vec3::from_array(g.position_m);
+            set.push_clump(t, material, sp, p, q, vec3(velocity), w);
+            index.extend((before..set.len()).map(|_| k));
+            continue;
+        }
+        if g.orientation.is_some() {
+            return Err(cx.invalid(
+                format!("{field}.orientation"),
+                "only applies to a clump (a sphere's orientation enters nothing)",
+                "remove it, or give the source a \"clump\" template",
+            ));
+        }
+        let Some(d) = g.diameter_m else {
+            return Err(cx.invalid(
+                format!("{field}.diameter_m"),
+                "is missing",
+                "give the grain's diameter in metres",
+            ));
+        };
+        let d = cx.positive(&format!("{field}.diameter_m"), d, "the diameter")?;
+        index.push(k);
         set.push(
             0.5 * d,
             material,
@@ -173,7 +278,7 @@ fn explicit_source(
             *locked = g.rotation_locked.or(src.rotation_locked).unwrap_or(false);
         }
     }
-    Ok(())
+    Ok(index)
 }
 
 /// Whether a sphere at `p` of radius `r` would overlap a mesh wall (where it is at t = 0):
@@ -199,6 +304,7 @@ fn fill_source(
     cx: &Ctx,
     base: &str,
     src: &GrainSourceSpec,
+    size: Option<&SizeSpec>,
     walls: &[Wall],
     region: &RegionSpec,
     species: &[&str],
@@ -206,7 +312,7 @@ fn fill_source(
     rng: &mut Rng,
 ) -> Result<Vec<(Vec3, f64, u16)>> {
     let region = grain_rules::region_of(cx, &format!("{base}.fill"), region)?;
-    let Some(size) = &src.size else {
+    let Some(size) = size else {
         return Err(cx.invalid(
             format!("{base}.size"),
             "is missing: a fill needs a size distribution",

@@ -7,6 +7,7 @@
 use rustc_hash::FxHashMap;
 
 use crate::math::Vec3;
+use crate::model::NO_CLUMP;
 
 use super::fill::TOUCH_TOL;
 
@@ -111,6 +112,7 @@ impl CellGrid {
         r: f64,
         positions: &[Vec3],
         radii: &[f64],
+        skip: impl Fn(u32) -> bool,
     ) -> Option<u32> {
         let [x, y, z] = self.key(p);
         let mut best: Option<u32> = None;
@@ -126,7 +128,10 @@ impl CellGrid {
                     while let Some(&(id, next)) = self.entries.get(at as usize) {
                         let (q, s) = (positions[id as usize], radii[id as usize]);
                         let reach = (r + s) * (1.0 - TOUCH_TOL);
-                        if p.distance_squared(q) < reach * reach && best.is_none_or(|b| id < b) {
+                        if p.distance_squared(q) < reach * reach
+                            && best.is_none_or(|b| id < b)
+                            && !skip(id)
+                        {
                             best = Some(id);
                         }
                         at = next;
@@ -183,7 +188,19 @@ const NEIGHBOURS: [(i64, i64, i64); 26] = {
 
 /// The first overlapping pair `(i, j)`, `i < j`: the smallest `j` that overlaps an earlier
 /// grain, with the smallest such `i`.
+#[cfg(test)]
 pub(crate) fn first_overlap(positions: &[Vec3], radii: &[f64]) -> Option<(usize, usize)> {
+    first_overlap_apart(positions, radii, &[])
+}
+
+/// [`first_overlap`] among grains of different `groups` (the spheres of one clump overlap
+/// by design): two grains of one group other than [`NO_CLUMP`] are never a pair. An empty
+/// `groups` puts every grain in its own.
+pub(crate) fn first_overlap_apart(
+    positions: &[Vec3],
+    radii: &[f64],
+    groups: &[u32],
+) -> Option<(usize, usize)> {
     let d_max = radii.iter().copied().fold(0.0, f64::max) * 2.0;
     let lo = positions.iter().copied().fold(Vec3::INFINITY, Vec3::min);
     let hi = positions
@@ -192,7 +209,9 @@ pub(crate) fn first_overlap(positions: &[Vec3], radii: &[f64]) -> Option<(usize,
         .fold(Vec3::NEG_INFINITY, Vec3::max);
     let mut grid = CellGrid::new(d_max, lo, hi);
     for (j, (&p, &r)) in positions.iter().zip(radii).enumerate() {
-        if let Some(i) = grid.overlapping(p, r, positions, radii) {
+        let group = groups.get(j).copied().unwrap_or(NO_CLUMP);
+        let same = |i: u32| group != NO_CLUMP && groups[i as usize] == group;
+        if let Some(i) = grid.overlapping(p, r, positions, radii, same) {
             return Some((i as usize, j));
         }
         grid.insert(j as u32, p);

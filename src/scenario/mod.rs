@@ -20,9 +20,11 @@
 //!
 //! [`Model`]: crate::model::Model
 
+mod clumps;
 mod draws;
 pub mod file;
 mod file_choice;
+mod file_clumps;
 mod file_grains;
 mod file_laws;
 pub mod file_measures;

@@ -50,7 +50,7 @@ impl Origin {
 
 /// No two grains may overlap (touching is fine); the first overlapping pair is reported.
 pub(crate) fn check_grains(cx: &Ctx, set: &GrainSet, origins: &[Origin]) -> Result<()> {
-    if let Some((i, j)) = grid::first_overlap(&set.position, &set.radius) {
+    if let Some((i, j)) = grid::first_overlap_apart(&set.position, &set.radius, &set.clump) {
         let (a, b) = (origins[i], origins[j]);
         let fix = if a.source == b.source {
             "move the grains apart or make them smaller"

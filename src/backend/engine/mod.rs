@@ -227,6 +227,11 @@ impl<S: Search> Backend for Engine<S> {
         n: u64,
         stop: Option<StopTest<'_>>,
     ) -> Option<u64> {
+        // the team fuses the grains' kick and drift into its force pass; a clump's
+        // spheres move with their clump, which the step-by-step path integrates
+        if !s.clumps.is_empty() {
+            return None;
+        }
         Some(self.advance_team(s, ia, integ, n, stop))
     }
 }

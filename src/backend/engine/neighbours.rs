@@ -143,7 +143,7 @@ impl NeighbourList {
     }
 
     /// Rebuild from the candidates of `search`: keep the pairs closer than
-    /// r_i + r_j + skin, sort them by (i, j) and carry the histories of the pairs that
+    /// r_i + r_j + skin that are not two spheres of one clump, sort them by (i, j) and carry the histories of the pairs that
     /// stay listed.
     pub fn rebuild<S: Search>(&mut self, s: &GrainState, search: &mut S) {
         let n = s.len();
@@ -162,6 +162,7 @@ impl NeighbourList {
                 && j < n
                 && s.present(i)
                 && s.present(j)
+                && !s.same_clump(i, j)
                 && (s.x[j] - s.x[i]).length_squared() < cut * cut
         });
         self.removed = s.removed_count;

@@ -6,8 +6,9 @@ use rustc_hash::FxHashSet;
 
 use crate::backend::engine::{Engine, EngineOptions, Search, default_skin};
 use crate::dynamics::GrainState;
+use crate::dynamics::clumps::Clumps;
 use crate::math::Vec3;
-use crate::model::{Model, WallShape};
+use crate::model::{Model, NO_CLUMP, WallShape};
 
 /// The Rapier backend.
 pub type RapierBackend = Engine<RapierSearch>;
@@ -18,7 +19,8 @@ pub fn rapier_backend(model: &Model, opts: EngineOptions) -> RapierBackend {
     Engine::new(model, RapierSearch::new(model, skin), opts)
 }
 
-/// What a collider stands for.
+/// What a collider stands for: a grain's or a clump's broad-phase key (see
+/// [`RapierSearch::key`]), or a wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Owner {
     Grain(u32),
@@ -32,7 +34,17 @@ pub struct RapierSearch {
     colliders: ColliderSet,
     /// Parentless colliders need no bodies; the broad phase still asks for the set.
     bodies: RigidBodySet,
+    /// The ball collider of each free sphere, then the compound collider of each clump
+    /// (by broad-phase key: see [`Self::key`]).
     grain_colliders: Vec<ColliderHandle>,
+    /// The kinematic body carrying each clump's compound collider.
+    clump_bodies: Vec<RigidBodyHandle>,
+    /// The broad-phase key of each grain: its own index for a free sphere, the grain
+    /// count plus its clump's index for a clump's sphere (whose one collider is the
+    /// clump's).
+    key: Vec<u32>,
+    /// The grains of each key.
+    key_grains: Vec<std::ops::Range<u32>>,
     /// A trimesh collider per wall (None for walls that are not meshes).
     mesh_colliders: Vec<Option<ColliderHandle>>,
     /// The kinematic body carrying each moving mesh wall's collider.
@@ -69,7 +81,16 @@ impl RapierSearch {
         let mut owners = Vec::with_capacity(g.len() + model.walls.len());
         let mut grain_colliders = Vec::with_capacity(g.len());
         let half_skin = 0.5 * skin;
+        let mut bodies = RigidBodySet::new();
+        let n = g.len() as u32;
+        let mut key: Vec<u32> = (0..n).collect();
+        let mut key_grains: Vec<std::ops::Range<u32>> = (0..n).map(|i| i..i + 1).collect();
         for i in 0..g.len() {
+            if g.clump.get(i).is_some_and(|&c| c != NO_CLUMP) {
+                // a placeholder: a clump's sphere has no collider of its own
+                grain_colliders.push(ColliderHandle::invalid());
+                continue;
+            }
             // parentless colliders count as fixed: pair them anyway
             let co = ColliderBuilder::ball(g.radius[i])
                 .translation(g.position[i])
@@ -79,9 +100,39 @@ impl RapierSearch {
             grain_colliders.push(colliders.insert(co));
             owners.push(Owner::Grain(i as u32));
         }
+        // each clump: one kinematic body at its centre of mass in its principal frame,
+        // carrying a compound collider of its balls; the engine integrates the clump and
+        // the body is only placed (`update`)
+        let state = Clumps::new(g, &model.materials);
+        let mut clump_bodies = Vec::with_capacity(state.len());
+        for c in 0..state.len() {
+            let members = state.members(c);
+            let balls: Vec<(Pose, SharedShape)> = members
+                .clone()
+                .map(|k| {
+                    (
+                        Pose::from_translation(state.offset[k]),
+                        SharedShape::ball(g.radius[k]),
+                    )
+                })
+                .collect();
+            let body = RigidBodyBuilder::kinematic_position_based()
+                .pose(Pose::from_parts(state.x[c], state.q[c]))
+                .build();
+            let h = bodies.insert(body);
+            let co = ColliderBuilder::compound(balls)
+                .contact_skin(half_skin)
+                .active_collision_types(ActiveCollisionTypes::all())
+                .build();
+            let k = n + c as u32;
+            grain_colliders.push(colliders.insert_with_parent(co, h, &mut bodies));
+            owners.push(Owner::Grain(k));
+            clump_bodies.push(h);
+            members.clone().for_each(|m| key[m] = k);
+            key_grains.push(members.start as u32..members.end as u32);
+        }
         let mut mesh_colliders = Vec::with_capacity(model.walls.len());
         let mut wall_bodies = Vec::with_capacity(model.walls.len());
-        let mut bodies = RigidBodySet::new();
         for (w, wall) in model.walls.iter().enumerate() {
             let mut body = None;
             let handle = match &wall.shape {
@@ -119,6 +170,9 @@ impl RapierSearch {
             colliders,
             bodies,
             grain_colliders,
+            clump_bodies,
+            key,
+            key_grains,
             mesh_colliders,
             wall_bodies,
             owners,
@@ -138,7 +192,11 @@ impl RapierSearch {
     fn update(&mut self, s: &GrainState, skin: f64) {
         let resize = 0.5 * skin != self.half_skin;
         self.half_skin = 0.5 * skin;
-        for (i, &h) in self.grain_colliders.iter().enumerate() {
+        let n = s.len();
+        for (i, &h) in self.grain_colliders.iter().enumerate().take(n) {
+            if !s.free(i) {
+                continue;
+            }
             let co = &mut self.colliders[h];
             // a grain gone through a sink stays where it left (its pairs are dropped)
             if s.present(i) {
@@ -148,10 +206,29 @@ impl RapierSearch {
                 co.set_contact_skin(self.half_skin);
             }
         }
+        let cl = &s.clumps;
+        for (c, &b) in self.clump_bodies.iter().enumerate() {
+            if s.present(cl.first[c] as usize) {
+                let pose = Pose::from_parts(cl.x[c], cl.q[c]);
+                self.bodies[b].set_position(pose, false);
+            }
+            if resize {
+                self.colliders[self.grain_colliders[n + c]].set_contact_skin(self.half_skin);
+            }
+        }
+        if !self.clump_bodies.is_empty() {
+            self.bodies
+                .propagate_modified_body_positions_to_colliders(&mut self.colliders);
+        }
         // the change flags are never cleared here (that is the pipeline's job), so the
         // set's own list would stop growing: name the moved colliders ourselves
         drop(self.colliders.take_modified());
-        let mut modified = self.grain_colliders.clone();
+        let mut modified: Vec<ColliderHandle> = self
+            .grain_colliders
+            .iter()
+            .copied()
+            .filter(|h| *h != ColliderHandle::invalid())
+            .collect();
         if self.first_update {
             modified.extend(self.mesh_colliders.iter().flatten());
             self.first_update = false;
@@ -209,16 +286,20 @@ impl Search for RapierSearch {
 
     fn grain_pairs(&mut self, s: &GrainState, skin: f64, out: &mut Vec<[u32; 2]>) {
         self.update(s, skin);
-        out.extend(
-            self.grain_pairs
-                .iter()
-                .map(|&k| [(k >> 32) as u32, k as u32]),
-        );
+        // a pair of keys stands for every pair of their grains (a clump's are several)
+        for &k in &self.grain_pairs {
+            let (a, b) = ((k >> 32) as usize, (k & 0xFFFF_FFFF) as usize);
+            for i in self.key_grains[a].clone() {
+                out.extend(self.key_grains[b].clone().map(|j| [i, j]));
+            }
+        }
     }
 
-    /// Only grains whose box the broad phase pairs with the mesh's.
+    /// Only grains whose box (a clump's: the clump's) the broad phase pairs with the
+    /// mesh's.
     fn may_touch_mesh(&self, w: usize, i: usize) -> bool {
-        self.mesh_pairs.contains(&((w as u64) << 32 | i as u64))
+        self.mesh_pairs
+            .contains(&((w as u64) << 32 | self.key[i] as u64))
     }
 
     fn place_walls(&mut self, poses: &[crate::model::Pose]) {

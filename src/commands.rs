@@ -28,9 +28,9 @@ pub fn finish(
             }
             if !quiet {
                 eprintln!(
-                    "{}: {} grains, {} steps of dt = {:e} s ({}), t = {:.4} s in {:.1} s; outputs in {}",
+                    "{}: {}, {} steps of dt = {:e} s ({}), t = {:.4} s in {:.1} s; outputs in {}",
                     model.name,
-                    model.grains.len(),
+                    model.grains.describe(),
                     report.steps,
                     report.dt.dt_s,
                     report.dt.how,

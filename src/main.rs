@@ -461,9 +461,9 @@ fn real_main() -> anyhow::Result<ExitCode> {
         Command::Check { scenario: path } => match scenario::load_path(&path) {
             Ok(model) => {
                 println!(
-                    "{}: ok — {} grains, {} walls, {} materials",
+                    "{}: ok — {}, {} walls, {} materials",
                     path.display(),
-                    model.grains.len(),
+                    model.grains.describe(),
                     model.walls.len(),
                     model.materials.len()
                 );

@@ -1,4 +1,5 @@
-"""docs/NAME.png: the snapshot of each run three quarters through it, scaled to 320 px.
+"""docs/NAME.png: the snapshot of each run three quarters through it, scaled to 320 px;
+docs/NAME_power.png: its power curve (the walls' power and the dissipation), 480 px wide.
 
 Usage: python3 compare/mixers/pictures.py RUNS_DIR DOCS_DIR (needs Pillow).
 """
@@ -17,3 +18,10 @@ for d in sorted(p for p in runs.iterdir() if p.is_dir()):
     pick = shots[min(len(shots) - 1, (3 * len(shots)) // 4)]
     Image.open(pick).resize((320, 320), Image.LANCZOS).save(docs / f"{d.name}.png", optimize=True)
     print(f"{docs / d.name}.png from {pick.name}")
+    power = d / "png" / "power.png"
+    if power.exists():
+        im = Image.open(power)
+        w, h = im.size
+        im.resize((480, round(480 * h / w)), Image.LANCZOS).save(
+            docs / f"{d.name}_power.png", optimize=True
+        )

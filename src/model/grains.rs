@@ -44,6 +44,14 @@ impl GrainSet {
         self.radius.is_empty()
     }
 
+    /// "N grains", with the clumps they make where there are any, for messages.
+    pub fn describe(&self) -> String {
+        match self.clumps.len() {
+            0 => format!("{} grains", self.len()),
+            c => format!("{} grains ({c} clumps)", self.len()),
+        }
+    }
+
     /// Append one grain.
     pub fn push(
         &mut self,

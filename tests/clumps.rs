@@ -147,3 +147,75 @@ fn outputs_carry_the_clump_and_its_orientation() {
     assert!(vtp.contains("Name=\"clump\""), "no clump array");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Insertion: a random fill of spheres and a lattice fill of clumps in one box, and a
+/// random fill of dimers above, all made of the scenario's sources: every clump whole
+/// and rigid (its spheres at the template's distances), no sphere overlapping a sphere
+/// of another grain or clump, and the orientations spread over all directions (the mean
+/// of each clump's long axis, squared, near 1/3 per coordinate).
+#[test]
+fn fills_mix_spheres_and_clumps_with_random_orientations_and_no_overlaps() {
+    let text = r#"{
+  "version": 1,
+  "materials": [{"name": "g", "young_pa": 1e7, "poisson": 0.3, "density_kg_m3": 2500,
+                 "restitution": 0.5, "mu_static": 0.5}],
+  "clumps": [{"name": "tetra", "tetrahedron": {"diameter_m": 0.008, "overlap": 0.25}},
+             {"name": "dimer", "dimer": {"diameter_m": 0.006, "overlap": 0.5}}],
+  "grains": [
+    {"fill": {"box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.05]}},
+     "arrangement": "random", "count": 300, "size": {"mono": {"diameter_m": 0.005}},
+     "material": "g"},
+    {"fill": {"box": {"min_m": [0, 0, 0.05], "max_m": [0.1, 0.1, 0.12]}},
+     "clump": "tetra", "material": "g"},
+    {"fill": {"box": {"min_m": [0, 0, 0.12], "max_m": [0.1, 0.1, 0.2]}},
+     "arrangement": "random", "count": 400, "clump": "dimer", "material": "g"}
+  ],
+  "run": {"duration_s": 0.1}
+}"#;
+    let m = load_str(text, Path::new("mix.json")).unwrap();
+    let g = &m.grains;
+    let free = g
+        .clump
+        .iter()
+        .filter(|&&c| c == mixdem::model::NO_CLUMP)
+        .count();
+    assert_eq!(free, 300);
+    let cl = &g.clumps;
+    let tetras = (0..cl.len()).filter(|&c| cl.template[c] == 0).count();
+    assert!(tetras >= 100, "{tetras} tetrahedra");
+    assert_eq!(cl.len() - tetras, 400);
+    for c in 0..cl.len() {
+        let t = cl.template_of(c);
+        let first = cl.first[c] as usize;
+        for (k, (o, r)) in t.spheres.iter().enumerate() {
+            let i = first + k;
+            assert_eq!(g.clump[i], c as u32);
+            assert_eq!(g.radius[i], *r);
+            let want = (*o - t.mass.centre_m).length();
+            assert!(((g.position[i] - cl.position[c]).length() - want).abs() < 1e-12);
+        }
+    }
+    let n = g.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let apart = g.clump[i] == mixdem::model::NO_CLUMP || g.clump[i] != g.clump[j];
+            let reach = g.radius[i] + g.radius[j];
+            if apart {
+                let d = (g.position[i] - g.position[j]).length();
+                assert!(d >= reach * (1.0 - 1e-9), "grains {i} and {j} overlap");
+            }
+        }
+    }
+    // the dimers' axes: uniform on the sphere gives ⟨a_k²⟩ = 1/3, with a standard
+    // error of 0.3/√400 = 0.015 each: allowed 5 of them
+    let mut sq = mixdem::math::Vec3::ZERO;
+    for c in (0..cl.len()).filter(|&c| cl.template[c] == 1) {
+        let f = cl.first[c] as usize;
+        let a = (g.position[f + 1] - g.position[f]).normalize();
+        sq += a * a;
+    }
+    sq /= 400.0;
+    for k in 0..3 {
+        assert!((sq[k] - 1.0 / 3.0).abs() < 0.075, "⟨a²⟩ = {sq}");
+    }
+}

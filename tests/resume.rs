@@ -20,9 +20,10 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// 600 grains poured with friction into a box whose floor is a mesh (a fan of triangles,
-/// `fan_floor`): contacts with histories on grains, planes and triangles, wall contacts
-/// handed from one triangle to the next, and list rebuilds between checkpoints.
+/// 600 grains and 40 tetrahedral clumps poured with friction into a box whose floor is a
+/// mesh (a fan of triangles, `fan_floor`): contacts with histories on grains, planes and
+/// triangles, wall contacts handed from one triangle to the next, the clumps' rigid-body
+/// state, and list rebuilds between checkpoints.
 const SCENARIO: &str = r#"{
   "version": 1,
   "name": "resume",
@@ -31,11 +32,14 @@ const SCENARIO: &str = r#"{
      "restitution": 0.5, "mu_static": 0.5, "mu_dynamic": 0.4}
   ],
   "contact": {"normal": {"law": "hertz_mindlin"}, "tangential": {"law": "mindlin"}},
+  "clumps": [{"name": "tetra", "tetrahedron": {"diameter_m": 0.008, "spacing_m": 0.006}}],
   "grains": [
     {"fill": {"box": {"min_m": [0, 0, 0.03], "max_m": [0.1, 0.1, 0.15]}},
      "arrangement": "random", "count": 600,
      "size": {"uniform": {"min_m": 0.009, "max_m": 0.011}},
-     "material": "glass"}
+     "material": "glass"},
+    {"fill": {"box": {"min_m": [0, 0, 0.155], "max_m": [0.1, 0.1, 0.2]}},
+     "clump": "tetra", "count": 40, "material": "glass"}
   ],
   "walls": [
     {"name": "bin", "material": "glass", "box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.2], "open_top": true}},

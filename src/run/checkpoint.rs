@@ -28,7 +28,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 2;
+const FORMAT: u32 = 3;
 
 /// The run's settings that a resumed run keeps.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

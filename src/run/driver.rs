@@ -392,7 +392,7 @@ fn summary_row(sim: &Simulation, model: &Model) -> SummaryRow {
         removed: s.removed_count,
         removed_kg: (0..s.len())
             .filter(|&i| s.removed[i])
-            .fold(0.0, |m, i| m + s.mass[i]),
+            .fold(0.0, |m, i| m + s.mass_share(i)),
     }
 }
 

@@ -55,7 +55,7 @@ impl EnergyWatch {
         let up = if g > 0.0 { -gravity / g } else { Vec3::Z };
         let low = s.x.iter().map(|x| x.dot(up)).fold(f64::INFINITY, f64::min);
         let lift: f64 = (0..s.len())
-            .map(|i| s.mass[i] * g * (s.x[i].dot(up) - low).max(2.0 * s.radius[i]))
+            .map(|i| s.mass_share(i) * g * (s.x[i].dot(up) - low).max(2.0 * s.radius[i]))
             .sum();
         EnergyWatch {
             e0_j: energy(s, gravity),
@@ -72,7 +72,7 @@ impl EnergyWatch {
             return None;
         }
         let mut by_ke: Vec<usize> = (0..s.len()).collect();
-        let ke = |i: usize| s.mass[i] * s.v[i].length_squared();
+        let ke = |i: usize| s.mass_share(i) * s.v[i].length_squared();
         by_ke.sort_by(|&a, &b| ke(b).total_cmp(&ke(a)));
         by_ke.truncate(5);
         Some(Instability {

@@ -109,3 +109,34 @@ fn intermediate_axis_spin_is_unstable() {
         "intermediate-axis spin stayed put: {worst:?}"
     );
 }
+
+/// The step is second order: the error of a torque-free clump's orientation after 0.1 s
+/// (against a run with dt/32) falls by 4 (allowed 3.5–4.5: the next order's share) per
+/// halving of dt, from dt = 2e-4 s (ω dt = 0.012).
+#[test]
+fn the_rotation_step_is_second_order() {
+    let spin = |cl: &Clumps| cl.q[0] * Vec3::new(20.0, -35.0, 45.0);
+    let run = |dt: f64| {
+        let (mut s, mut integ) = lone_clump(spin);
+        integ.dt = dt;
+        for _ in 0..(0.1 / dt).round() as u64 {
+            step(&mut s, &integ);
+        }
+        s.clumps.q[0]
+    };
+    let reference = run(2e-4 / 32.0);
+    let err = |dt: f64| {
+        let q = run(dt);
+        // the angle of the rotation between the two orientations
+        2.0 * (q.inverse() * reference).xyz().length()
+    };
+    let errors: Vec<f64> = [2e-4, 1e-4, 5e-5].into_iter().map(err).collect();
+    eprintln!("orientation errors: {errors:?}");
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(
+            (3.5..4.5).contains(&ratio),
+            "error ratio {ratio}: {errors:?}"
+        );
+    }
+}

@@ -6,8 +6,9 @@
 //!   μ_s > 0 or μ_d > 0;
 //! - **rolling resistance**: the rolling law is not `none` and some pair that can touch has
 //!   μ_r > 0;
-//! - **rotation**: tangential forces or rolling torques are needed. Nothing else makes a
-//!   torque: the normal force passes through the centres, and a wall's motion (a rotating
+//! - **rotation**: tangential forces or rolling torques are needed, or the scene has clumps
+//!   (whose spheres' normal forces do not pass through the clump's centre of mass). Nothing
+//!   else makes a torque: the normal force passes through a sphere's centre, and a wall's motion (a rotating
 //!   cylinder's too) reaches a grain's spin only through friction. A grain that starts
 //!   spinning without them keeps its spin exactly, so that spin needs no integrating either;
 //!   it still enters the contact velocities, as it is;
@@ -79,7 +80,7 @@ impl Needs {
         Needs {
             tangential,
             rolling,
-            rotation: tangential || rolling,
+            rotation: tangential || rolling || !model.grains.clumps.is_empty(),
             losses: model.walls.iter().any(|w| {
                 w.motion.is_some()
                     || matches!(w.shape, WallShape::Cylinder { angular_velocity_rad_s, .. } if angular_velocity_rad_s != 0.0)

@@ -200,10 +200,10 @@ pub(super) fn clean_breaks(mut breaks: Vec<f64>, lo: f64, hi: f64) -> Vec<f64> {
 /// A sphere's section by a plane x = const: centre (y, z), radius² and radius (m², m).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Disc {
-    y: f64,
-    z: f64,
-    r2: f64,
-    r: f64,
+    pub(super) y: f64,
+    pub(super) z: f64,
+    pub(super) r2: f64,
+    pub(super) r: f64,
 }
 
 impl Disc {

@@ -219,3 +219,30 @@ fn fills_mix_spheres_and_clumps_with_random_orientations_and_no_overlaps() {
         assert!((sq[k] - 1.0 / 3.0).abs() < 0.075, "⟨a²⟩ = {sq}");
     }
 }
+
+/// A clump scene gives the same state to the bit on one, two and three threads (each
+/// clump is stepped on its own, whatever the split), on either backend.
+#[test]
+fn clumps_are_bit_identical_on_any_thread_count() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/clump_pile.json");
+    let m = mixdem::scenario::load_path(&path).unwrap();
+    let dt = common::auto_dt(&m);
+    for backend in [BackendKind::Kernel, BackendKind::Rapier] {
+        let states: Vec<GrainState> = [1, 2, 3]
+            .into_iter()
+            .map(|threads| {
+                let mut sim = mixdem::experiments::build::sim(&m, backend, dt, Some(threads), None);
+                sim.advance(3000, None);
+                sim.state
+            })
+            .collect();
+        assert!(
+            states[0].clumps.v.iter().any(|v| v.length() > 0.1),
+            "nothing moved"
+        );
+        for s in &states[1..] {
+            assert!(s.x == states[0].x && s.v == states[0].v && s.w == states[0].w);
+            assert!(s.clumps.l == states[0].clumps.l && s.clumps.q == states[0].clumps.q);
+        }
+    }
+}

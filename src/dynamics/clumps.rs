@@ -25,6 +25,9 @@
 //! with no drift. Euler's equations (the gyroscopic term ω × Iω) are solved by the rotor
 //! itself, not added as a torque.
 
+use glam::DMat3;
+use rayon::prelude::*;
+
 use super::{GrainState, VelocityVerlet};
 use crate::math::{Quat, Vec3};
 use crate::model::{GrainSet, Material, NO_CLUMP};
@@ -58,6 +61,10 @@ pub struct Clumps {
     /// Each grain's centre relative to its clump's centre of mass, principal frame (m);
     /// zero for free spheres.
     pub offset: Vec<Vec3>,
+    /// Scratch of the step: each clump's new state (not part of the state: every step
+    /// fills it anew).
+    #[serde(skip)]
+    pub steps: Vec<BodyStep>,
 }
 
 impl Clumps {
@@ -159,12 +166,11 @@ struct Load {
 }
 
 /// The load on clump `c` from its spheres' forces, with the lever arms of its current
-/// pose (the grains' own loops may have moved its spheres already).
-fn gather(s: &GrainState, c: usize) -> Load {
-    let q = s.clumps.q[c];
+/// pose `rot` (the grains' own loops may have moved its spheres already).
+fn gather(s: &GrainState, c: usize, rot: &DMat3) -> Load {
     let mut load = Load::default();
     for k in s.clumps.members(c) {
-        let r = q * s.clumps.offset[k];
+        let r = *rot * s.clumps.offset[k];
         load.f += s.f[k];
         load.t += s.t[k] + r.cross(s.f[k]);
         load.j += s.impulse[k];
@@ -173,61 +179,178 @@ fn gather(s: &GrainState, c: usize) -> Load {
     load
 }
 
+/// One clump's new state in a step, computed from the old (in parallel over clumps),
+/// then written back and handed to its spheres (in parallel over grains).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyStep {
+    /// Centre of mass (m).
+    x: Vec3,
+    /// Velocity (m/s).
+    v: Vec3,
+    /// Predicted velocity at the force time (m/s).
+    v_pred: Vec3,
+    /// Angular momentum (kg m²/s).
+    l: Vec3,
+    /// Orientation, principal frame → world.
+    q: Quat,
+    /// Its rotation matrix.
+    rot: DMat3,
+    /// Angular velocity (rad/s).
+    w: Vec3,
+    /// Predicted angular velocity (rad/s).
+    w_pred: Vec3,
+    /// The template frame's orientation (written to the spheres).
+    shown: Quat,
+    /// The clump is in the scene.
+    present: bool,
+}
+
+/// Clumps per rayon piece: below this the loops run on one thread.
+const CLUMP_PIECE: usize = 256;
+
 impl VelocityVerlet {
     /// Steps 1–2 for the clumps (after the grains' own, which the clumps' spheres then
     /// overwrite): half kicks of V and L, the drift, the free rotation, and the spheres'
     /// positions, velocities and predicted velocities from the rigid body.
     pub fn clumps_kick_drift(&self, s: &mut GrainState) {
-        let h = 0.5 * self.dt;
-        for c in 0..s.clumps.len() {
-            if !s.present(s.clumps.first[c] as usize) {
-                continue;
-            }
-            let load = gather(s, c);
-            let cl = &mut s.clumps;
-            let a = load.f / cl.mass[c] + self.gravity;
-            let v_half = cl.v[c] + h * a;
-            let v_pred = v_half + h * a;
-            let l_half = cl.l[c] + h * load.t;
-            let l_pred = l_half + h * load.t;
-            cl.v[c] = v_half;
-            cl.l[c] = l_half;
-            cl.x[c] += self.dt * v_half;
-            cl.q[c] = free_rotation(cl.q[c], l_half, cl.moments[c], self.dt);
-            let (w_half, w_pred) = (cl.omega(c, l_half), cl.omega(c, l_pred));
-            let (x, q, qt) = (cl.x[c], cl.q[c], cl.template_orientation(c));
-            for k in cl.members(c) {
-                let r = q * cl.offset[k];
-                s.x[k] = x + r;
-                s.v[k] = v_half + w_half.cross(r);
-                s.v_pred[k] = v_pred + w_pred.cross(r);
-                s.w[k] = w_half;
-                s.w_pred[k] = w_pred;
-                s.q[k] = qt;
-            }
+        if s.clumps.is_empty() {
+            return;
         }
+        let (h, dt, g) = (0.5 * self.dt, self.dt, self.gravity);
+        let mut steps = std::mem::take(&mut s.clumps.steps);
+        let st: &GrainState = s;
+        let cl = &st.clumps;
+        (0..cl.len())
+            .into_par_iter()
+            .with_min_len(CLUMP_PIECE)
+            .map(|c| {
+                let (q0, present) = (cl.q[c], st.present(cl.first[c] as usize));
+                if !present {
+                    let rot = DMat3::from_quat(q0);
+                    let (x, v, l) = (cl.x[c], cl.v[c], cl.l[c]);
+                    let shown = cl.template_orientation(c);
+                    let (w, w_pred, v_pred) = (Vec3::ZERO, Vec3::ZERO, v);
+                    return BodyStep {
+                        x,
+                        v,
+                        v_pred,
+                        l,
+                        q: q0,
+                        rot,
+                        w,
+                        w_pred,
+                        shown,
+                        present,
+                    };
+                }
+                let load = gather(st, c, &DMat3::from_quat(q0));
+                let a = load.f / cl.mass[c] + g;
+                let v = cl.v[c] + h * a;
+                let l = cl.l[c] + h * load.t;
+                let l_pred = l + h * load.t;
+                let q = free_rotation(q0, l, cl.moments[c], dt);
+                let rot = DMat3::from_quat(q);
+                let omega = |l: Vec3| rot * ((rot.transpose() * l) / cl.moments[c]);
+                BodyStep {
+                    x: cl.x[c] + dt * v,
+                    v,
+                    v_pred: v + h * a,
+                    l,
+                    q,
+                    rot,
+                    w: omega(l),
+                    w_pred: omega(l_pred),
+                    shown: (q * cl.axes[c].inverse()).normalize(),
+                    present,
+                }
+            })
+            .collect_into_vec(&mut steps);
+        let cl = &mut s.clumps;
+        for (c, b) in steps.iter().enumerate() {
+            (cl.x[c], cl.v[c], cl.l[c], cl.q[c]) = (b.x, b.v, b.l, b.q);
+        }
+        let offset = &s.clumps.offset;
+        s.x.par_iter_mut()
+            .zip(s.v.par_iter_mut())
+            .zip(s.v_pred.par_iter_mut())
+            .zip(s.w.par_iter_mut())
+            .zip(s.w_pred.par_iter_mut())
+            .zip(s.q.par_iter_mut())
+            .zip(s.clump.par_iter().zip(offset.par_iter()))
+            .with_min_len(4 * CLUMP_PIECE)
+            .for_each(|((((((x, v), vp), w), wp), q), (c, o))| {
+                if *c == NO_CLUMP || !steps[*c as usize].present {
+                    return;
+                }
+                let b = &steps[*c as usize];
+                let r = b.rot * *o;
+                *x = b.x + r;
+                *v = b.v + b.w.cross(r);
+                *vp = b.v_pred + b.w_pred.cross(r);
+                *w = b.w;
+                *wp = b.w_pred;
+                *q = b.shown;
+            });
+        s.clumps.steps = steps;
     }
 
     /// Step 4 for the clumps: the second half kicks of V and L with the new forces (and
     /// the contacts' impulse corrections), and the spheres' velocities.
     pub fn clumps_kick(&self, s: &mut GrainState) {
-        let h = 0.5 * self.dt;
-        for c in 0..s.clumps.len() {
-            if !s.present(s.clumps.first[c] as usize) {
-                continue;
-            }
-            let load = gather(s, c);
-            let cl = &mut s.clumps;
-            let v = cl.v[c] + h * (load.f / cl.mass[c] + self.gravity) + load.j / cl.mass[c];
-            let l = cl.l[c] + h * load.t + load.h;
-            cl.v[c] = v;
-            cl.l[c] = l;
-            let (w, q) = (cl.omega(c, l), cl.q[c]);
-            for k in cl.members(c) {
-                s.v[k] = v + w.cross(q * cl.offset[k]);
-                s.w[k] = w;
-            }
+        if s.clumps.is_empty() {
+            return;
         }
+        let (h, g) = (0.5 * self.dt, self.gravity);
+        let mut steps = std::mem::take(&mut s.clumps.steps);
+        let st: &GrainState = s;
+        let cl = &st.clumps;
+        (0..cl.len())
+            .into_par_iter()
+            .with_min_len(CLUMP_PIECE)
+            .map(|c| {
+                let (q, present) = (cl.q[c], st.present(cl.first[c] as usize));
+                let rot = DMat3::from_quat(q);
+                let (x, mut v, mut l) = (cl.x[c], cl.v[c], cl.l[c]);
+                let mut w = Vec3::ZERO;
+                if present {
+                    let load = gather(st, c, &rot);
+                    v += h * (load.f / cl.mass[c] + g) + load.j / cl.mass[c];
+                    l += h * load.t + load.h;
+                    w = rot * ((rot.transpose() * l) / cl.moments[c]);
+                }
+                let shown = Quat::IDENTITY;
+                BodyStep {
+                    x,
+                    v,
+                    v_pred: v,
+                    l,
+                    q,
+                    rot,
+                    w,
+                    w_pred: w,
+                    shown,
+                    present,
+                }
+            })
+            .collect_into_vec(&mut steps);
+        let cl = &mut s.clumps;
+        for (c, b) in steps.iter().enumerate() {
+            (cl.v[c], cl.l[c]) = (b.v, b.l);
+        }
+        let offset = &s.clumps.offset;
+        s.v.par_iter_mut()
+            .zip(s.w.par_iter_mut())
+            .zip(s.clump.par_iter().zip(offset.par_iter()))
+            .with_min_len(4 * CLUMP_PIECE)
+            .for_each(|((v, w), (c, o))| {
+                if *c == NO_CLUMP || !steps[*c as usize].present {
+                    return;
+                }
+                let b = &steps[*c as usize];
+                *v = b.v + b.w.cross(b.rot * *o);
+                *w = b.w;
+            });
+        s.clumps.steps = steps;
     }
 }
 

@@ -243,10 +243,52 @@ fn random_mutations_never_panic() {
     let origin = scenarios("good").join("fuzz.json");
     let base_model = load_str(FUZZ_BASE, &origin).expect("the fuzz base scenario loads");
     assert_eq!(base_model.grains.len(), 29);
-    let mut rng = Rng::new(2024);
+    fuzz(FUZZ_BASE, MUTATIONS, 2024);
+}
+
+/// A scene of clumps for the fuzzer: every kind of template, fill and explicit clumps.
+const FUZZ_CLUMPS: &str = r#"{
+  "version": 1,
+  "materials": [{"name": "g", "young_pa": 1e7, "poisson": 0.3, "density_kg_m3": 2500,
+                 "restitution": 0.5, "mu_static": 0.5}],
+  "clumps": [
+    {"name": "d", "dimer": {"diameter_m": 0.008, "overlap": 0.5}},
+    {"name": "t", "triangular_trimer": {"diameter_m": 0.006, "spacing_m": 0.005}},
+    {"name": "r", "rod": {"count": 3, "diameter_m": 0.004, "overlap": 0.25}},
+    {"name": "s", "spheres": [{"offset_m": [0, 0, 0], "diameter_m": 0.006},
+                              {"offset_m": [0.004, 0, 0.001], "diameter_m": 0.004}]}
+  ],
+  "grains": [
+    {"fill": {"box": {"min_m": [0, 0, 0], "max_m": [0.06, 0.06, 0.03]}}, "count": 6,
+     "clump": "d", "material": "g"},
+    {"fill": {"box": {"min_m": [0, 0, 0.03], "max_m": [0.06, 0.06, 0.06]}}, "count": 5,
+     "arrangement": "random", "clump": "t", "material": "g"},
+    {"explicit": [{"position_m": [0.03, 0.03, 0.1], "orientation": {"axis": [1, 0, 0], "angle_deg": 30}},
+                  {"position_m": [0.03, 0.03, 0.12], "angular_velocity_rad_s": [0, 1, 0]}],
+     "clump": "r", "material": "g"},
+    {"explicit": [{"position_m": [0.03, 0.03, 0.15]}], "clump": "s", "material": "g"}
+  ],
+  "run": {"duration_s": 0.1}
+}"#;
+
+/// The clump templates and sources under the fuzzer (fewer rounds: each load integrates
+/// the templates' mass properties).
+#[test]
+fn random_mutations_of_clumps_never_panic() {
+    let origin = scenarios("good").join("fuzz_clumps.json");
+    let base = load_str(FUZZ_CLUMPS, &origin).expect("the clump fuzz base loads");
+    assert_eq!(base.grains.clumps.len(), 14);
+    fuzz(FUZZ_CLUMPS, 3000, 2025);
+}
+
+/// `rounds` mutations of `base` through the loader: none panics or takes 2 s, and some
+/// still load.
+fn fuzz(base: &str, rounds: usize, seed: u64) {
+    let origin = scenarios("good").join("fuzz.json");
+    let mut rng = Rng::new(seed);
     let (mut loaded, mut slowest) = (0, (Duration::ZERO, String::new()));
-    for round in 0..MUTATIONS {
-        let text = String::from_utf8_lossy(&mutate(FUZZ_BASE.as_bytes(), &mut rng)).into_owned();
+    for round in 0..rounds {
+        let text = String::from_utf8_lossy(&mutate(base.as_bytes(), &mut rng)).into_owned();
         let start = Instant::now();
         let result = catch_unwind(AssertUnwindSafe(|| load_str(&text, &origin)));
         let took = start.elapsed();
@@ -260,7 +302,7 @@ fn random_mutations_never_panic() {
         }
     }
     println!(
-        "{loaded} of {MUTATIONS} mutations still loaded; slowest {:?}",
+        "{loaded} of {rounds} mutations still loaded; slowest {:?}",
         slowest.0
     );
     assert!(

@@ -136,6 +136,19 @@ impl GrainState {
         }
     }
 
+    /// Each present particle (a free sphere, or a whole clump) once: its first grain and
+    /// its centre (a clump's centre of mass). What counts particles, as Lacey's index does.
+    pub fn particles(&self) -> Vec<(usize, Vec3)> {
+        let mut out: Vec<(usize, Vec3)> = self.present_free().map(|i| (i, self.x[i])).collect();
+        let cl = &self.clumps;
+        out.extend(
+            self.present_clumps()
+                .map(|c| (cl.first[c] as usize, cl.x[c])),
+        );
+        out.sort_unstable_by_key(|p| p.0);
+        out
+    }
+
     /// The present clumps.
     fn present_clumps(&self) -> impl Iterator<Item = usize> + '_ {
         let cl = &self.clumps;

@@ -44,6 +44,24 @@ impl GrainSet {
         self.radius.is_empty()
     }
 
+    /// Mean diameter of the particles (m): free spheres' diameters and clumps'
+    /// volume-equivalent diameters (0 without grains).
+    pub fn mean_particle_diameter(&self) -> f64 {
+        let free: Vec<f64> = (0..self.len())
+            .filter(|&i| self.clump.get(i).is_none_or(|&c| c == NO_CLUMP))
+            .map(|i| 2.0 * self.radius[i])
+            .collect();
+        let cl = &self.clumps;
+        let n = free.len() + cl.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let clumps: f64 = (0..cl.len())
+            .map(|c| cl.template_of(c).equivalent_diameter())
+            .sum();
+        (free.iter().sum::<f64>() + clumps) / n as f64
+    }
+
     /// "N grains", with the clumps they make where there are any, for messages.
     pub fn describe(&self) -> String {
         match self.clumps.len() {

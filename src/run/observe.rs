@@ -266,9 +266,11 @@ impl<'m> Observers<'m> {
         }
         let present: Vec<bool> = s.removed.iter().map(|r| !r).collect();
         if let Some(m) = ms.mixing {
-            let (pts, tr): (Vec<Vec3>, Vec<bool>) = (0..s.len())
-                .filter(|&i| present[i])
-                .map(|i| (s.x[i], self.state.tracer[i]))
+            // particles, not spheres: a clump is one, at its centre of mass
+            let (pts, tr): (Vec<Vec3>, Vec<bool>) = s
+                .particles()
+                .into_iter()
+                .map(|(i, x)| (x, self.state.tracer[i]))
                 .unzip();
             let row = match lacey(&pts, &tr, m.cell_m, m.min_count) {
                 Some(l) => {

@@ -54,6 +54,9 @@ fn template(cx: &Ctx, base: &str, c: &ClumpSpec) -> Result<ClumpTemplate> {
         if list.is_empty() {
             return Err(cx.invalid(field, "is empty", "list at least one sphere"));
         }
+        if list.len() > MAX_SPHERES {
+            return Err(too_many(cx, &field, list.len()));
+        }
         let mut out = Vec::with_capacity(list.len());
         for (k, s) in list.iter().enumerate() {
             let f = format!("{field}[{k}]");
@@ -80,12 +83,8 @@ fn template(cx: &Ctx, base: &str, c: &ClumpSpec) -> Result<ClumpTemplate> {
                 "use a count of 2 or more (one sphere is a plain grain)",
             ));
         }
-        if rod.count > 1000 {
-            return Err(cx.invalid(
-                format!("{field}.count"),
-                format!("= {} is too many spheres for one clump", rod.count),
-                "use at most 1000",
-            ));
+        if rod.count as usize > MAX_SPHERES {
+            return Err(too_many(cx, &format!("{field}.count"), rod.count as usize));
         }
         let (r, s) = sizes(cx, &field, rod.diameter_m, rod.spacing_m, rod.overlap)?;
         builtin::rod(rod.count as usize, r, s)
@@ -115,6 +114,18 @@ fn template(cx: &Ctx, base: &str, c: &ClumpSpec) -> Result<ClumpTemplate> {
             "check the spheres' sizes and positions",
         )
     })
+}
+
+/// Most spheres in one template: the mass-property integration's work grows with the cube
+/// of the count (about 0.15 s for 50 overlapping spheres, over a second for 100).
+pub(crate) const MAX_SPHERES: usize = 100;
+
+fn too_many(cx: &Ctx, field: &str, n: usize) -> ScenarioError {
+    cx.invalid(
+        field,
+        format!("asks for {n} spheres in one clump, more than {MAX_SPHERES}"),
+        format!("use at most {MAX_SPHERES} spheres per template"),
+    )
 }
 
 /// Radius and centre spacing of a built-in: spacing given, or from the overlap.

@@ -29,7 +29,7 @@ pub struct ClumpSpec {
     /// `count` spheres along x.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rod: Option<RodClumpSpec>,
-    /// Spheres given one by one, in the template's own frame.
+    /// Spheres given one by one, in the template's own frame (at most 100).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spheres: Option<Vec<ClumpSphereSpec>>,
 }
@@ -54,7 +54,7 @@ pub struct BuiltinClumpSpec {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RodClumpSpec {
-    /// Number of spheres, ≥ 2.
+    /// Number of spheres, 2 to 100.
     pub count: u32,
     /// Sphere diameter (m), > 0.
     pub diameter_m: f64,

@@ -96,11 +96,8 @@ fn mixing(
         (None, None) if used >= 2 => Tracer::Species(1),
         (None, None) => Tracer::Below(2),
     };
-    let mean_d = if grains.is_empty() {
-        0.0
-    } else {
-        2.0 * grains.radius.iter().sum::<f64>() / grains.len() as f64
-    };
+    // of particles: a clump counts once, with its volume-equivalent diameter
+    let mean_d = grains.mean_particle_diameter();
     let cell_m = match m.cell_m {
         Some(c) => cx.positive(&f("cell_m"), c, "the cell side")?,
         None => CELL_DIAMETERS * mean_d,

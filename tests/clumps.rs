@@ -63,6 +63,7 @@ fn a_tetrahedron_dropped_on_a_plane_rests_on_three_spheres() {
                 heights[3]
             );
             let z = s.clumps.x[0].z;
+            eprintln!("{label}: centre of mass at {z:.7e} m (closed form {rest_z:.7e} m)");
             assert!(
                 (z - rest_z).abs() < 1e-5,
                 "{label}: centre at {z}, not {rest_z}"

@@ -335,7 +335,7 @@ pub fn compare_external(
         ke_j: [sim.state.ke_trans() + sim.state.ke_rot(), f64::NAN],
         contacts: [sim.stats().grain_contacts, 0],
         coordination: [
-            coordination(&sim.state.x, &sim.state.radius),
+            coordination_apart(&sim.state.x, &sim.state.radius, &sim.state.clump),
             coordination(&f.x, &f.radius),
         ],
         packing: [

@@ -13,4 +13,4 @@ pub use interact::{
     GrainForces, GrainPair, Interactions, PairForces, StepStats, WallContact, WallPair,
     evaluate_pair, evaluate_wall, grain_pair, grain_pair_close, grain_pair_for, wall_contact,
 };
-pub use state::GrainState;
+pub use state::{GrainState, Particles};

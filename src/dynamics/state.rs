@@ -4,6 +4,21 @@ use super::clumps::{Clumps, grain_clumps};
 use crate::math::{Quat, Vec3};
 use crate::model::{Model, NO_CLUMP};
 
+/// The particles of a state (see [`GrainState::particles`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particles {
+    /// Each particle's first grain.
+    pub first: Vec<usize>,
+    /// Centre (m): a free sphere's, a clump's centre of mass.
+    pub x: Vec<Vec3>,
+    /// Mass (kg).
+    pub mass: Vec<f64>,
+    /// In the scene (not gone through a sink).
+    pub present: Vec<bool>,
+    /// The particle of each grain (a clump's spheres share theirs).
+    pub of_grain: Vec<usize>,
+}
+
 /// Dynamic state of every grain.
 ///
 /// During the force evaluation of a step `v`/`w` hold the half-step velocities
@@ -136,17 +151,34 @@ impl GrainState {
         }
     }
 
-    /// Each present particle (a free sphere, or a whole clump) once: its first grain and
-    /// its centre (a clump's centre of mass). What counts particles, as Lacey's index does.
-    pub fn particles(&self) -> Vec<(usize, Vec3)> {
-        let mut out: Vec<(usize, Vec3)> = self.present_free().map(|i| (i, self.x[i])).collect();
-        let cl = &self.clumps;
-        out.extend(
-            self.present_clumps()
-                .map(|c| (cl.first[c] as usize, cl.x[c])),
-        );
-        out.sort_unstable_by_key(|p| p.0);
-        out
+    /// Every particle (a free sphere, or a whole clump) once, present or not, in the order
+    /// of its first grain: what the mixing, dispersion and drum measures count, a clump at
+    /// its centre of mass with its whole mass.
+    pub fn particles(&self) -> Particles {
+        let mut p = Particles {
+            of_grain: vec![0; self.len()],
+            ..Default::default()
+        };
+        for i in 0..self.len() {
+            let (x, m) = match self.clump[i] {
+                NO_CLUMP => (self.x[i], self.mass[i]),
+                c if self.clumps.first[c as usize] as usize == i => {
+                    let c = c as usize;
+                    (self.clumps.x[c], self.clumps.mass[c])
+                }
+                c => {
+                    let first = self.clumps.first[c as usize] as usize;
+                    p.of_grain[i] = p.of_grain[first];
+                    continue;
+                }
+            };
+            p.of_grain[i] = p.first.len();
+            p.first.push(i);
+            p.x.push(x);
+            p.mass.push(m);
+            p.present.push(self.present(i));
+        }
+        p
     }
 
     /// The present clumps.

@@ -45,7 +45,7 @@ pub struct ObserverState {
     pub e0_j: f64,
     /// Reference positions and unwrapped angles, from the reference time.
     pub tracks: Option<Tracks>,
-    /// The tracer grains, from the reference time.
+    /// The tracer particles (`GrainState::particles`), from the reference time.
     pub tracer: Vec<bool>,
     /// Lacey's index has stayed at or above the threshold since this time (s).
     pub mixed_since: Option<f64>,
@@ -253,24 +253,23 @@ impl<'m> Observers<'m> {
         let s = &sim.state;
         let ms = &self.model.measures;
         let axis = ms.axis.as_ref();
+        // particles, not spheres: a clump is one, at its centre of mass
+        let p = s.particles();
         if self.state.tracks.is_none() {
-            self.state.tracks = Some(Tracks::new(t, &s.x, axis));
+            self.state.tracks = Some(Tracks::new(t, &p.x, axis));
             self.state.tracer = match ms.mixing.map(|m| m.tracer) {
-                Some(Tracer::Species(k)) => s.species.iter().map(|&sp| sp == k).collect(),
-                Some(Tracer::Below(a)) => below_median(&s.x, &s.removed, a),
+                Some(Tracer::Species(k)) => p.first.iter().map(|&i| s.species[i] == k).collect(),
+                Some(Tracer::Below(a)) => below_median(&p.x, &p.present, a),
                 None => Vec::new(),
             };
         }
         if let Some(tr) = self.state.tracks.as_mut() {
-            tr.update(&s.x, axis);
+            tr.update(&p.x, axis);
         }
-        let present: Vec<bool> = s.removed.iter().map(|r| !r).collect();
         if let Some(m) = ms.mixing {
-            // particles, not spheres: a clump is one, at its centre of mass
-            let (pts, tr): (Vec<Vec3>, Vec<bool>) = s
-                .particles()
-                .into_iter()
-                .map(|(i, x)| (x, self.state.tracer[i]))
+            let (pts, tr): (Vec<Vec3>, Vec<bool>) = (0..p.x.len())
+                .filter(|&k| p.present[k])
+                .map(|k| (p.x[k], self.state.tracer[k]))
                 .unzip();
             let row = match lacey(&pts, &tr, m.cell_m, m.min_count) {
                 Some(l) => {
@@ -289,7 +288,7 @@ impl<'m> Observers<'m> {
             self.table(2, &format!("{row},{:e},{}", m.cell_m, m.min_count))?;
         }
         let d = match &self.state.tracks {
-            Some(tr) => dispersion(tr, &s.x, &present, t, axis),
+            Some(tr) => dispersion(tr, &p.x, &p.present, t, axis),
             None => return Ok(()),
         };
         let mut row = format!("{t:e},{:e},{}", d.tau_s, d.grains);
@@ -312,7 +311,7 @@ impl<'m> Observers<'m> {
                 .map(|w| w.angular_velocity(t).dot(a.direction))
                 .find(|w| *w != 0.0)
                 .unwrap_or(0.0);
-            if let Some(dr) = drum_state(a, omega, self.model.gravity, &s.x, &s.mass, &present) {
+            if let Some(dr) = drum_state(a, omega, self.model.gravity, &p.x, &p.mass, &p.present) {
                 self.table(
                     4,
                     &format!(
@@ -405,7 +404,11 @@ impl<'m> Observers<'m> {
                 Box::new(|i| SPECIES_COLOURS[s.species[i] as usize % SPECIES_COLOURS.len()])
             }
             Coloring::Initial(a) => {
-                let x0 = self.state.tracks.as_ref().map_or(&s.x, |tr| &tr.x0);
+                // by particle: a clump in one colour, from its centre of mass
+                let p = s.particles();
+                let x0 = self.state.tracks.as_ref().map_or(&p.x, |tr| &tr.x0);
+                let of = p.of_grain;
+                let x0: Vec<Vec3> = (0..s.len()).map(|i| x0[of[i]]).collect();
                 let c: Vec<f64> = ids.iter().map(|&i| x0[i].to_array()[a]).collect();
                 let (lo, hi) = c
                     .iter()
@@ -458,9 +461,9 @@ fn clear_frames(dir: &Path, prefix: &str, suffix: &str) {
 }
 
 /// Grains (not removed) whose coordinate `a` is below the median.
-fn below_median(x: &[Vec3], removed: &[bool], a: usize) -> Vec<bool> {
+fn below_median(x: &[Vec3], present: &[bool], a: usize) -> Vec<bool> {
     let mut c: Vec<f64> = (0..x.len())
-        .filter(|&i| !removed[i])
+        .filter(|&i| present[i])
         .map(|i| x[i].to_array()[a])
         .collect();
     if c.is_empty() {

@@ -98,6 +98,8 @@ pub(crate) fn build(
                     ));
                 }
                 let size = bounding.as_ref().or(src.size.as_ref());
+                // the grain limit counts spheres: a clump brings its template's
+                let per = template.map_or(1, |t| set.clumps.templates[t as usize].spheres.len());
                 let made = fill_source(
                     cx,
                     &base,
@@ -106,7 +108,7 @@ pub(crate) fn build(
                     walls,
                     region,
                     species,
-                    set.len(),
+                    (set.len(), per),
                     &mut rng,
                 )?;
                 for (k, (p, d, sp)) in made.into_iter().enumerate() {
@@ -209,7 +211,8 @@ fn explicit_source(
             ));
         }
     };
-    if set.len() + list.len() > MAX_GRAINS {
+    let per = template.map_or(1, |t| set.clumps.templates[t as usize].spheres.len());
+    if set.len() + list.len() * per > MAX_GRAINS {
         return Err(cx.invalid(
             format!("{base}.explicit"),
             format!("brings the scenario above {MAX_GRAINS} grains"),
@@ -308,7 +311,7 @@ fn fill_source(
     walls: &[Wall],
     region: &RegionSpec,
     species: &[&str],
-    already: usize,
+    (already, per): (usize, usize),
     rng: &mut Rng,
 ) -> Result<Vec<(Vec3, f64, u16)>> {
     let region = grain_rules::region_of(cx, &format!("{base}.fill"), region)?;
@@ -334,7 +337,7 @@ fn fill_source(
                 "use a count of 1 or more, or remove the source",
             ));
         }
-        Some(c) if c as u128 + already as u128 > MAX_GRAINS as u128 => {
+        Some(c) if c as u128 * per as u128 + already as u128 > MAX_GRAINS as u128 => {
             return Err(cx.invalid(
                 format!("{base}.count"),
                 format!("= {c} brings the scenario above {MAX_GRAINS} grains"),
@@ -350,7 +353,7 @@ fn fill_source(
             let spacing = lattice_spacing(cx, base, src.spacing_m, d_max)?;
             let positions = fill::lattice(&region, spacing, 0.5 * d_max, count)
                 .map_err(|e| lattice_error(cx, base, spacing, e))?;
-            if already + positions.len() > MAX_GRAINS {
+            if already + positions.len() * per > MAX_GRAINS {
                 return Err(fill_err(FillError::TooManyPoints));
             }
             let diameters = size.sample(positions.len(), rng);

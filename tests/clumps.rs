@@ -35,15 +35,18 @@ fn dropped_tetra(tilt_deg: f64) -> String {
 }
 
 /// The tetrahedron comes to rest on three spheres, on either backend and from several
-/// tilts (none 0°: untilted, it lands exactly on an edge and balances there by symmetry): three spheres touch the floor, the fourth stands clear above them, and the
-/// centre of mass is at the closed-form height of a regular tetrahedron on a face,
-/// r + a √(2/3) / 4 (a the edge), less the static overlap, which Hertz gives as
-/// δ = (m g / 3 / (4/3 E* √r))^{2/3} ≈ 2 µm here: allowed 10 µm (the spheres share the
-/// weight only nearly equally while the last motion dies out).
+/// tilts (none 0°: untilted, it lands exactly on an edge and balances there by symmetry):
+/// three spheres touch the floor, the fourth stands clear above them, and the centre of
+/// mass is at the closed-form height of a regular tetrahedron on a face, r + a √(2/3) / 4
+/// (a the edge), less the Hertz overlap of a sphere carrying a third of the weight,
+/// δ = (M g / 3 / (4/3 E* √r))^{2/3} = 6.5 µm. Allowed 2 nm (0.03% of δ: the motion's last
+/// traces after 0.6 s).
 #[test]
 fn a_tetrahedron_dropped_on_a_plane_rests_on_three_spheres() {
     let (r, a) = (0.004, 0.006);
     let rest_z = r + a * (2.0f64 / 3.0).sqrt() / 4.0;
+    // E* of two equal materials, E/(2(1 − ν²)); R* = r against a plane
+    let e_star = 1e7 / (2.0 * (1.0 - 0.3f64 * 0.3));
     for backend in [BackendKind::Rapier, BackendKind::Kernel] {
         for tilt in [11.0, 37.0, 123.0] {
             let m = load_str(&dropped_tetra(tilt), Path::new("tetra.json")).unwrap();
@@ -63,10 +66,13 @@ fn a_tetrahedron_dropped_on_a_plane_rests_on_three_spheres() {
                 heights[3]
             );
             let z = s.clumps.x[0].z;
-            eprintln!("{label}: centre of mass at {z:.7e} m (closed form {rest_z:.7e} m)");
+            let load = s.clumps.mass[0] * 9.81 / 3.0;
+            let delta = (load / (4.0 / 3.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+            let want = rest_z - delta;
+            eprintln!("{label}: centre of mass at {z:.9e} m, closed form {want:.9e} m");
             assert!(
-                (z - rest_z).abs() < 1e-5,
-                "{label}: centre at {z}, not {rest_z}"
+                (z - want).abs() < 2e-9,
+                "{label}: centre at {z}, not {want}"
             );
             let ke = s.ke_trans() + s.ke_rot();
             let pe = s.clumps.mass[0] * 9.81 * 0.03;

@@ -117,7 +117,7 @@ fn template(cx: &Ctx, base: &str, c: &ClumpSpec) -> Result<ClumpTemplate> {
 }
 
 /// Most spheres in one template: the mass-property integration's work grows with the cube
-/// of the count (about 0.15 s for 50 overlapping spheres, over a second for 100).
+/// of the count (about 0.15 s for 50 overlapping spheres, measured; 8× that for 100).
 pub(crate) const MAX_SPHERES: usize = 100;
 
 fn too_many(cx: &Ctx, field: &str, n: usize) -> ScenarioError {

@@ -205,6 +205,15 @@ pub struct BodyStep {
     present: bool,
 }
 
+/// The step of clump `c` for one of its spheres, if the grain is in a clump that is in
+/// the scene.
+#[inline]
+fn moving(steps: &[BodyStep], c: u32) -> Option<&BodyStep> {
+    (c != NO_CLUMP)
+        .then(|| &steps[c as usize])
+        .filter(|b| b.present)
+}
+
 /// Clumps per rayon piece: below this the loops run on one thread.
 const CLUMP_PIECE: usize = 256;
 
@@ -279,10 +288,9 @@ impl VelocityVerlet {
             .zip(s.clump.par_iter().zip(offset.par_iter()))
             .with_min_len(4 * CLUMP_PIECE)
             .for_each(|((((((x, v), vp), w), wp), q), (c, o))| {
-                if *c == NO_CLUMP || !steps[*c as usize].present {
+                let Some(b) = moving(&steps, *c) else {
                     return;
-                }
-                let b = &steps[*c as usize];
+                };
                 let r = b.rot * *o;
                 *x = b.x + r;
                 *v = b.v + b.w.cross(r);
@@ -343,23 +351,13 @@ impl VelocityVerlet {
             .zip(s.clump.par_iter().zip(offset.par_iter()))
             .with_min_len(4 * CLUMP_PIECE)
             .for_each(|((v, w), (c, o))| {
-                if *c == NO_CLUMP || !steps[*c as usize].present {
+                let Some(b) = moving(&steps, *c) else {
                     return;
-                }
-                let b = &steps[*c as usize];
+                };
                 *v = b.v + b.w.cross(b.rot * *o);
                 *w = b.w;
             });
         s.clumps.steps = steps;
-    }
-}
-
-/// The clump of each grain ([`NO_CLUMP`] for free spheres), from `g`.
-pub fn grain_clumps(g: &GrainSet) -> Vec<u32> {
-    if g.clump.len() == g.len() {
-        g.clump.clone()
-    } else {
-        vec![NO_CLUMP; g.len()]
     }
 }
 

@@ -82,7 +82,8 @@ fn torque_free_clump_keeps_energy_and_angular_momentum() {
 
 /// Spin about the intermediate principal axis is unstable (the tennis-racket theorem): a
 /// spin of 30 rad/s with a 1e-4 perturbation turns over within 2 s, while the same
-/// perturbation about the smallest and largest axes stays within 1e-3 of the axis.
+/// perturbation about the smallest and largest axes stays bounded: 1 − cos of the angle
+/// to the axis, of order (1e-4)² = 1e-8 times the moments' ratios, stays below 1e-6.
 #[test]
 fn intermediate_axis_spin_is_unstable() {
     let (w, eps) = (30.0, 1e-4);
@@ -103,7 +104,7 @@ fn intermediate_axis_spin_is_unstable() {
         }
     }
     eprintln!("largest departure from the spin axis: {worst:?}");
-    assert!(worst[0] < 1e-3 && worst[2] < 1e-3, "{worst:?}");
+    assert!(worst[0] < 1e-6 && worst[2] < 1e-6, "{worst:?}");
     assert!(
         worst[1] > 0.5,
         "intermediate-axis spin stayed put: {worst:?}"

@@ -1,6 +1,6 @@
 //! The dynamic state of all grains, struct-of-arrays, indexed by grain id.
 
-use super::clumps::{Clumps, grain_clumps};
+use super::clumps::Clumps;
 use crate::math::{Quat, Vec3};
 use crate::model::{Model, NO_CLUMP};
 
@@ -124,7 +124,7 @@ impl GrainState {
             impulse: vec![Vec3::ZERO; n],
             removed: vec![false; n],
             removed_count: 0,
-            clump: grain_clumps(g),
+            clump: g.clump.clone(),
             clumps,
         }
     }

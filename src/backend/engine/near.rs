@@ -16,7 +16,7 @@ use crate::model::Pose;
 /// histories. Rebuilt with the neighbour list: until the next rebuild no grain moves more
 /// than half the skin, so no other grain or wall can come into contact. Grains far from
 /// every wall (the inside of a bed) cost nothing in the wall pass.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct NearWalls {
     /// The grains near a wall, increasing.
     pub grains: Vec<u32>,
@@ -39,6 +39,23 @@ pub struct NearWalls {
     totals: Vec<WallLoad>,
     /// The time (s) of the positions and wall poses of the last rebuild.
     ref_time: f64,
+}
+
+impl Default for NearWalls {
+    /// No grain near a wall: the prefix arrays hold their one 0.
+    fn default() -> Self {
+        Self {
+            grains: Vec::new(),
+            start: vec![0],
+            walls: Vec::new(),
+            tri_start: vec![0],
+            tris: Vec::new(),
+            slots: Vec::new(),
+            loads: Vec::new(),
+            totals: Vec::new(),
+            ref_time: 0.0,
+        }
+    }
 }
 
 /// [`NearWalls`] split into its index (read-only) and its histories.
@@ -82,10 +99,20 @@ impl NearWalls {
         time: f64,
     ) {
         self.ref_time = time;
+        self.fold_loads(walls.len());
         if walls.is_empty() {
+            // no wall: no grain is near one, and the prefix arrays hold their one 0
+            self.grains.clear();
+            self.slots.clear();
+            self.loads.clear();
+            self.walls.clear();
+            self.tris.clear();
+            self.start.clear();
+            self.start.push(0);
+            self.tri_start.clear();
+            self.tri_start.push(0);
             return;
         }
-        self.fold_loads(walls.len());
         let old_grains = std::mem::take(&mut self.grains);
         let mut old_slots = std::mem::take(&mut self.slots);
         self.start.clear();

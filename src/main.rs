@@ -69,9 +69,14 @@ enum Command {
         /// Contact detection backend.
         #[arg(long, value_enum, default_value = "rapier")]
         backend: BackendArg,
-        /// Simulated time to run (s), replacing the scenario's run.duration_s.
-        #[arg(long)]
+        /// Simulated time to run (s) after the settle phase, replacing the scenario's
+        /// run.duration_s: the run ends at t = run.settle_s + this.
+        #[arg(long, conflicts_with = "steps")]
         duration: Option<f64>,
+        /// Stop after this many steps, counted from t = 0 with the settle phase included
+        /// (for a quick try of a scenario).
+        #[arg(long, value_name = "N")]
+        steps: Option<u64>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -479,6 +484,7 @@ fn real_main() -> anyhow::Result<ExitCode> {
             out,
             backend,
             duration,
+            steps,
             quiet,
             threads,
             allow_unstable,
@@ -499,12 +505,17 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     return Ok(ExitCode::from(2));
                 }
             }
+            if steps == Some(0) {
+                eprintln!("error: --steps 0: give at least one step");
+                return Ok(ExitCode::from(2));
+            }
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
             let opts = RunOptions {
                 out_dir: out_dir.clone(),
                 backend: backend.into(),
                 threads,
                 duration_s: duration,
+                steps,
                 allow_unstable,
                 progress: !quiet,
                 scenario_path: Some(path.clone()),

@@ -15,6 +15,7 @@ fn run_scenario(name: &str, backend: BackendKind) -> PathBuf {
     let opts = RunOptions {
         out_dir: out.clone(),
         backend,
+        steps: None,
         duration_s: None,
         allow_unstable: false,
         progress: false,

@@ -28,7 +28,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 3;
+const FORMAT: u32 = 4;
 
 /// The run's settings that a resumed run keeps.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -41,6 +41,8 @@ pub struct Settings {
     pub backend: BackendKind,
     /// The run's simulated time limit override (s).
     pub duration_s: Option<f64>,
+    /// The run's step-count override (`--steps`).
+    pub steps: Option<u64>,
     /// A fixed dt above the limit was allowed.
     pub allow_unstable: bool,
     /// Pruned laws (`run::needs`).

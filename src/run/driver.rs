@@ -47,8 +47,12 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Backend.
     pub backend: BackendKind,
-    /// Replaces the scenario's `run.duration_s`.
+    /// Replaces the scenario's `run.duration_s` (the settle phase, `run.settle_s`, comes
+    /// before it and is not counted in it).
     pub duration_s: Option<f64>,
+    /// Stop after this many steps counted from t = 0, the settle phase included (replaces
+    /// the step count that the duration gives).
+    pub steps: Option<u64>,
     /// Run a fixed dt above the stability limit anyway.
     pub allow_unstable: bool,
     /// Show a progress bar on stderr (hidden anyway when stderr is not a terminal).
@@ -139,6 +143,7 @@ pub fn resume(
         out_dir: out_dir.to_path_buf(),
         backend: st.backend,
         duration_s: st.duration_s,
+        steps: st.steps,
         allow_unstable: st.allow_unstable,
         progress,
         scenario_path: Some(st.scenario.clone()),
@@ -163,7 +168,14 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     }
     let duration = opts.duration_s.unwrap_or(model.control.duration_s);
     let total = model.control.settle_s + duration;
-    let steps = (total / dt.dt_s).ceil() as u64;
+    let steps = opts
+        .steps
+        .unwrap_or_else(|| (total / dt.dt_s).ceil() as u64);
+    let total = if opts.steps.is_some() {
+        steps as f64 * dt.dt_s
+    } else {
+        total
+    };
     let every = ((model.control.output_interval_s / dt.dt_s).round() as u64).max(1);
     let ck_every = opts
         .checkpoint_every_s
@@ -187,6 +199,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             .map_or(0, |b| checkpoint::fnv1a(&b)),
         backend: opts.backend,
         duration_s: opts.duration_s,
+        steps: opts.steps,
         allow_unstable: opts.allow_unstable,
         prune: opts.prune,
         checkpoint_every_s: opts.checkpoint_every_s,

@@ -146,15 +146,15 @@ fn check_file(root: &Path, file: &Path) -> Vec<String> {
             ));
             continue;
         }
-        if let Some(anchor) = anchor {
-            if resolved.extension().is_some_and(|e| e == "md") {
-                let linked = std::fs::read_to_string(&resolved).unwrap();
-                if !anchors(&linked).iter().any(|a| a == anchor) {
-                    errors.push(format!(
-                        "{name}: link to `{target}`: no heading with anchor #{anchor} in {}",
-                        resolved.display()
-                    ));
-                }
+        if let Some(anchor) = anchor
+            && resolved.extension().is_some_and(|e| e == "md")
+        {
+            let linked = std::fs::read_to_string(&resolved).unwrap();
+            if !anchors(&linked).iter().any(|a| a == anchor) {
+                errors.push(format!(
+                    "{name}: link to `{target}`: no heading with anchor #{anchor} in {}",
+                    resolved.display()
+                ));
             }
         }
     }

@@ -6,7 +6,9 @@ use anyhow::Context;
 use mixdem::experiments::validate;
 use mixdem::run::{self, BackendKind, RunError};
 
-/// Report how a run ended: exit 3 if the guard stopped it, 2 for a refused time step.
+/// Report how a run ended: exit 3 if the guard stopped it, 2 for a refused time step,
+/// 130 or 143 if SIGINT or SIGTERM stopped it; a run that failed once started (an output
+/// that could not be written) gets run.json status `failed` with its `error`.
 pub fn finish(
     result: Result<run::RunReport, RunError>,
     model: &mixdem::model::Model,
@@ -25,6 +27,28 @@ pub fn finish(
                     out_dir.display()
                 );
                 return Ok(ExitCode::from(3));
+            }
+            if let Some(sig) = report.interrupted_by {
+                let ck = out_dir.join(run::checkpoint::FILE);
+                let next = if ck.exists() {
+                    format!("`mixdem resume {}` goes on", out_dir.display())
+                } else {
+                    "no checkpoint to resume from (give --checkpoint-every for one)".to_string()
+                };
+                let name = match sig {
+                    2 => "SIGINT".to_string(),
+                    15 => "SIGTERM".to_string(),
+                    s => format!("signal {s}"),
+                };
+                eprintln!(
+                    "{}: stopped by {name} at step {} (t = {:.4} s); outputs so far are in \
+                     {}; {next}",
+                    model.name,
+                    report.steps,
+                    report.time_s,
+                    out_dir.display()
+                );
+                return Ok(ExitCode::from(crate::lifecycle::exit_code(sig)));
             }
             if !quiet {
                 eprintln!(
@@ -45,7 +69,10 @@ pub fn finish(
             eprintln!("error: {}: {e}", path.display());
             Ok(ExitCode::from(2))
         }
-        Err(e) => Err(e).context("run failed"),
+        Err(e) => {
+            crate::lifecycle::set_status(out_dir, "failed", Some(&e.to_string()));
+            Err(e).context("run failed")
+        }
     }
 }
 

@@ -1,7 +1,8 @@
 //! The `mixdem` command line: scenario file in, CSV and JSON out.
 //!
 //! Exit codes: 0 ok, 1 an output could not be written, 2 bad input (scenario, mesh, or a
-//! time step above the stability limit), 3 the run went unstable and was stopped.
+//! time step above the stability limit), 3 the run went unstable and was stopped, 70 a bug
+//! in mixdem (a panic), 130 and 143 a run stopped by SIGINT and SIGTERM.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,6 +13,7 @@ use mixdem::run::{self, BackendKind, RunError, RunOptions};
 use mixdem::scenario;
 
 mod commands;
+mod lifecycle;
 mod mesh_cmd;
 mod silo;
 use commands::finish;
@@ -268,6 +270,7 @@ enum BenchCommand {
 }
 
 fn main() -> ExitCode {
+    lifecycle::on_panic();
     match real_main() {
         Ok(code) => code,
         Err(e) => {
@@ -460,6 +463,19 @@ fn real_main() -> anyhow::Result<ExitCode> {
             csv,
             png,
         } => {
+            if !(after_open.is_finite() && after_open >= 0.0) {
+                eprintln!(
+                    "error: --after-open {after_open}: give a finite number of seconds, 0 or more"
+                );
+                return Ok(ExitCode::from(2));
+            }
+            if until.is_nan() || until < 0.0 {
+                eprintln!(
+                    "error: --until {until}: give a number of seconds, 0 or more (leave it out \
+                     for the run's end)"
+                );
+                return Ok(ExitCode::from(2));
+            }
             silo::beverloo(&runs, (after_open, until), csv.as_deref(), png.as_deref())?;
             Ok(ExitCode::SUCCESS)
         }
@@ -510,6 +526,18 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 return Ok(ExitCode::from(2));
             }
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+            // the folder's lock, held to the end of the run
+            let _lock = match lifecycle::lock(&out_dir, true) {
+                Ok(f) => f,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(1));
+                }
+            };
+            // stored absolute: `resume` and `beverloo` find it from any folder
+            let path = std::fs::canonicalize(&path).unwrap_or(path);
+            lifecycle::set_context(Some(&path), Some(&out_dir));
+            start_signals()?;
             let opts = RunOptions {
                 out_dir: out_dir.clone(),
                 backend: backend.into(),
@@ -529,6 +557,18 @@ fn real_main() -> anyhow::Result<ExitCode> {
             threads,
             quiet,
         } => {
+            let _lock = match lifecycle::lock(&dir, false) {
+                Ok(f) => f,
+                Err(e) if dir.is_dir() => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(1));
+                }
+                Err(_) => {
+                    eprintln!("error: {}: no such run folder", dir.display());
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            lifecycle::set_context(None, Some(&dir));
             let ck = match run::Checkpoint::read(&dir.join(run::checkpoint::FILE)) {
                 Ok(ck) => ck,
                 Err(e) => {
@@ -537,9 +577,15 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 }
             };
             let path = ck.settings.scenario.clone();
+            lifecycle::set_context(Some(&path), None);
+            if let Err(e) = ck.check_inputs() {
+                eprintln!("error: {e}");
+                return Ok(ExitCode::from(2));
+            }
             let Some(model) = load(&path) else {
                 return Ok(ExitCode::from(2));
             };
+            start_signals()?;
             let result = run::resume(&model, ck, &dir, threads, !quiet);
             if let Err(RunError::Checkpoint(e)) = &result {
                 eprintln!("error: {e}");
@@ -548,6 +594,11 @@ fn real_main() -> anyhow::Result<ExitCode> {
             finish(result, &model, &dir, quiet, &path)
         }
     }
+}
+
+/// Catch SIGINT and SIGTERM for the run that follows (see `lifecycle::catch_signals`).
+fn start_signals() -> anyhow::Result<()> {
+    lifecycle::catch_signals().context("installing the SIGINT and SIGTERM handlers")
 }
 
 /// Export `model` for LIGGGHTS into `dir` with the dt, steps and dump interval of its run.

@@ -73,7 +73,13 @@ fn read_run(dir: &Path, after_open_s: f64, until_s: f64) -> anyhow::Result<Run> 
     let scenario = meta["scenario"]
         .as_str()
         .with_context(|| format!("{}: no \"scenario\"", meta_path.display()))?;
-    let model = mixdem::scenario::load_path(Path::new(scenario))
+    // stored absolute by `mixdem run`; a relative one (an older run, another code's) is
+    // taken from the working folder, else from the run folder
+    let scenario_path = match Path::new(scenario) {
+        p if p.is_absolute() || p.exists() => p.to_path_buf(),
+        p => dir.join(p),
+    };
+    let model = mixdem::scenario::load_path(&scenario_path)
         .map_err(|e| anyhow::anyhow!("{e}"))
         .with_context(|| format!("loading {scenario} (named in {})", meta_path.display()))?;
     let Some((d0_m, opens_s)) = orifice(&model) else {

@@ -229,7 +229,7 @@ fn an_output_folder_that_cannot_be_made_is_named() {
 }
 
 /// A full disk, made with /dev/full (every write fails with ENOSPC): the run stops with
-/// the file and the cause, and run.json never says the run completed.
+/// the file and the cause, and run.json says the run failed, and why.
 #[cfg(target_os = "linux")]
 #[test]
 fn a_full_disk_stops_the_run_with_the_file_and_the_cause() {
@@ -246,9 +246,11 @@ fn a_full_disk_stops_the_run_with_the_file_and_the_cause() {
     );
     let run_json = std::fs::read_to_string(out.join("run.json")).unwrap();
     let doc: serde_json::Value = serde_json::from_str(&run_json).unwrap();
-    assert_eq!(
-        doc["status"], "running",
-        "an unfinished run must not look complete"
+    assert_eq!(doc["status"], "failed", "{run_json}");
+    let cause = doc["error"].as_str().unwrap_or_default();
+    assert!(
+        cause.contains("summary.csv") && cause.contains("No space left on device"),
+        "{run_json}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

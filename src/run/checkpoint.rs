@@ -6,10 +6,12 @@
 //! `summary.csv`). No random numbers are drawn once a run has started (a fill draws its
 //! own while the model is built, from the scenario's seed), so there is no generator
 //! state to keep: the model is rebuilt from the scenario, whose bytes must not have
-//! changed.
+//! changed, nor those of any file it reads (its meshes): each is named with its hash.
 //!
-//! The file is `checkpoint.bin` in the run folder: a header (`MIXDEMCK`, format number),
-//! then postcard (serde, every f64 kept to the bit, NaN included). It is written through
+//! The file is `checkpoint.bin` in the run folder: a header (`MIXDEMCK`, format number,
+//! payload length as u64, CRC-32 of the payload as u32, all little-endian), then the
+//! payload, postcard (serde, every f64 kept to the bit, NaN included). A file whose length
+//! or CRC does not match is refused as damaged. It is written through
 //! [`write_atomic`](crate::output::write_atomic), so a run killed while writing leaves the
 //! previous checkpoint whole.
 
@@ -28,15 +30,18 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 4;
+const FORMAT: u32 = 5;
+/// Magic, format, payload length, CRC-32.
+const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// The run's settings that a resumed run keeps.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Settings {
-    /// The scenario file.
+    /// The scenario file, absolute (canonical when the run started).
     pub scenario: PathBuf,
-    /// FNV-1a hash of its bytes.
-    pub scenario_hash: u64,
+    /// Every file the model was built from (the scenario first, then its meshes), each
+    /// with the FNV-1a hash of its bytes.
+    pub inputs: Vec<(PathBuf, u64)>,
     /// Backend.
     pub backend: BackendKind,
     /// The run's simulated time limit override (s).
@@ -106,22 +111,27 @@ pub enum CheckpointError {
         /// What was found instead, if a format number.
         found: String,
     },
-    /// The contents do not decode.
-    #[error("{path} is damaged: {message}")]
+    /// The contents are cut short, have bytes after their end, fail their CRC or do not
+    /// decode.
+    #[error(
+        "{path} is damaged ({message}): resume from an earlier copy of the checkpoint, or \
+         start the run again"
+    )]
     Damaged {
         /// The file.
         path: PathBuf,
         /// The decoder's message.
         message: String,
     },
-    /// The scenario was edited (or is gone) since the run started.
+    /// The scenario or a file it reads was edited (or is gone) since the run started.
     #[error(
-        "the scenario {scenario} {how} since the checkpoint was written; a resumed run must \
-         rebuild the same model: restore the file or start a new run"
+        "{file} {how} since the checkpoint was written; a resumed run must rebuild the same \
+         model from the same files (the scenario and the meshes it reads): restore the file \
+         or start a new run"
     )]
-    ScenarioChanged {
-        /// The scenario.
-        scenario: PathBuf,
+    InputChanged {
+        /// The file.
+        file: PathBuf,
         /// "changed" or "cannot be read (…)".
         how: String,
     },
@@ -142,6 +152,8 @@ impl Checkpoint {
         out.extend_from_slice(&FORMAT.to_le_bytes());
         // serialising plain data into memory cannot fail
         let body = postcard::to_allocvec(self).unwrap_or_default();
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
         out.extend_from_slice(&body);
         out
     }
@@ -168,25 +180,70 @@ impl Checkpoint {
         if format != FORMAT {
             return Err(not(format!(" (it is format {format})")));
         }
-        postcard::from_bytes(&bytes[12..]).map_err(|e| CheckpointError::Damaged {
+        let damaged = |message: String| CheckpointError::Damaged {
             path: path.to_path_buf(),
-            message: e.to_string(),
-        })
+            message,
+        };
+        if bytes.len() < HEADER {
+            return Err(damaged(format!(
+                "{} bytes, shorter than its header",
+                bytes.len()
+            )));
+        }
+        let word = |k: usize| u64::from_le_bytes(bytes[k..k + 8].try_into().unwrap_or([0; 8]));
+        let len = word(12);
+        let crc = u32::from_le_bytes(bytes[20..24].try_into().unwrap_or([0; 4]));
+        let body = &bytes[HEADER..];
+        if (body.len() as u64) < len {
+            return Err(damaged(format!(
+                "cut short: {} of its {len} payload bytes",
+                body.len()
+            )));
+        }
+        if body.len() as u64 > len {
+            return Err(damaged(format!(
+                "{} bytes after its end",
+                body.len() as u64 - len
+            )));
+        }
+        if crc32fast::hash(body) != crc {
+            return Err(damaged("its CRC-32 does not match its contents".into()));
+        }
+        match postcard::take_from_bytes(body) {
+            Ok((ck, [])) => Ok(ck),
+            Ok((_, rest)) => Err(damaged(format!("{} bytes after its end", rest.len()))),
+            Err(e) => Err(damaged(e.to_string())),
+        }
     }
 
-    /// Check that the scenario file still has the bytes the run started from.
-    pub fn check_scenario(&self) -> Result<(), CheckpointError> {
-        let path = &self.settings.scenario;
-        let changed = |how: String| CheckpointError::ScenarioChanged {
-            scenario: path.clone(),
-            how,
-        };
-        let bytes = std::fs::read(path).map_err(|e| changed(format!("cannot be read ({e})")))?;
-        if fnv1a(&bytes) != self.settings.scenario_hash {
-            return Err(changed("changed".into()));
+    /// Check that the scenario and every file it reads still have the bytes the run
+    /// started from; the error names the first that changed.
+    pub fn check_inputs(&self) -> Result<(), CheckpointError> {
+        for (path, hash) in &self.settings.inputs {
+            let changed = |how: String| CheckpointError::InputChanged {
+                file: path.clone(),
+                how,
+            };
+            let bytes =
+                std::fs::read(path).map_err(|e| changed(format!("cannot be read ({e})")))?;
+            if fnv1a(&bytes) != *hash {
+                return Err(changed("changed".into()));
+            }
         }
         Ok(())
     }
+}
+
+/// The inputs of the scenario at `scenario` (see `scenario::input_files`), each with the
+/// FNV-1a hash of its bytes (0 for one that cannot be read: it fails at resume).
+pub fn hash_inputs(scenario: &Path) -> Vec<(PathBuf, u64)> {
+    crate::scenario::input_files(scenario)
+        .into_iter()
+        .map(|p| {
+            let h = std::fs::read(&p).map_or(0, |b| fnv1a(&b));
+            (p, h)
+        })
+        .collect()
 }
 
 /// FNV-1a, 64 bits: a fingerprint of a scenario file (not a defence against tampering).
@@ -213,6 +270,15 @@ mod tests {
         cut.extend_from_slice(&FORMAT.to_le_bytes());
         cut.extend_from_slice(&[3, 1]);
         let e = Checkpoint::from_bytes(&cut, p).unwrap_err();
+        assert!(e.to_string().contains("damaged"), "{e}");
+        // a payload that fits its length and CRC but is no checkpoint
+        let body = [3u8, 1];
+        let mut bad = MAGIC.to_vec();
+        bad.extend_from_slice(&FORMAT.to_le_bytes());
+        bad.extend_from_slice(&2u64.to_le_bytes());
+        bad.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        bad.extend_from_slice(&body);
+        let e = Checkpoint::from_bytes(&bad, p).unwrap_err();
         assert!(e.to_string().contains("damaged"), "{e}");
     }
 

@@ -88,8 +88,10 @@ pub enum RunError {
 /// How a run ended.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RunReport {
-    /// "completed" or "unstable".
+    /// "completed", "unstable" or "interrupted".
     pub status: &'static str,
+    /// The signal whose stop request ended the run early (see `run::stop`).
+    pub interrupted_by: Option<i32>,
     /// Set when the guard stopped the run.
     pub instability: Option<Instability>,
     /// Steps taken.
@@ -137,7 +139,7 @@ pub fn resume(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<RunReport, RunError> {
-    ck.check_scenario()?;
+    ck.check_inputs()?;
     let st = &ck.settings;
     let opts = RunOptions {
         out_dir: out_dir.to_path_buf(),
@@ -163,6 +165,9 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let dir = &opts.out_dir;
     let mkdir = |p: &Path| std::fs::create_dir_all(p).map_err(|e| OutputError::new(p, e));
     mkdir(dir)?;
+    if start.is_none() {
+        super::folder::clear(dir)?;
+    }
     if model.control.write_particles {
         mkdir(&dir.join("particles"))?;
     }
@@ -192,11 +197,10 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     );
     let settings = checkpoint::Settings {
         scenario: opts.scenario_path.clone().unwrap_or_default(),
-        scenario_hash: opts
+        inputs: opts
             .scenario_path
-            .as_ref()
-            .and_then(|p| std::fs::read(p).ok())
-            .map_or(0, |b| checkpoint::fnv1a(&b)),
+            .as_deref()
+            .map_or_else(Vec::new, checkpoint::hash_inputs),
         backend: opts.backend,
         duration_s: opts.duration_s,
         steps: opts.steps,
@@ -234,12 +238,14 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     };
     let bar = progress_bar(opts.progress, steps);
     let mut instability = None;
+    let mut interrupted_by = None;
     let mut writer = BackgroundWriter::new();
     let mut output = |sim: &Simulation,
                       at: &mut checkpoint::Outputs,
                       writer: &mut BackgroundWriter,
                       obs: &mut Observers<'_>|
      -> Result<(), OutputError> {
+        test_panic_hook(at.frames > 0);
         let row = summary_row(sim, model);
         summary.write(&row)?;
         obs.output(sim, dt.dt_s, writer)?;
@@ -322,9 +328,20 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
                 bar.set_position(n);
                 bar.set_message(format!("t = {:.4} s", sim.state.time));
             }
-            if ck_every.is_some_and(|c| n % c == 0) && n < steps {
+            let saved = ck_every.is_some_and(|c| n % c == 0) && n < steps;
+            if saved {
                 let (path, bytes) = save(sim, at, &obs, checkpoint::FILE);
                 writer.write(path, bytes)?;
+            }
+            if let Some(sig) = super::stop::requested()
+                && n < steps
+            {
+                interrupted_by = Some(sig);
+                if ck_every.is_some() && !saved {
+                    let (path, bytes) = save(sim, at, &obs, checkpoint::FILE);
+                    writer.write(path, bytes)?;
+                }
+                break;
             }
         }
         Ok(())
@@ -335,10 +352,13 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let report = RunReport {
         status: if instability.is_some() {
             "unstable"
+        } else if interrupted_by.is_some() {
+            "interrupted"
         } else {
             "completed"
         },
         instability,
+        interrupted_by,
         steps: sim.state.step,
         time_s: sim.state.time,
         wall_s: started.elapsed().as_secs_f64(),
@@ -349,6 +369,17 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     };
     write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)
+}
+
+/// Test hook, set only by the binary's tests: `MIXDEM_TEST_PANIC=1` panics at the run's
+/// first output, `MIXDEM_TEST_PANIC=loop` at the first output of the step loop (`later`),
+/// which runs on the backend's worker threads: it checks how the binary reports a bug.
+fn test_panic_hook(later: bool) {
+    if let Ok(v) = std::env::var("MIXDEM_TEST_PANIC")
+        && (v == "1" || (later && v == "loop"))
+    {
+        panic!("MIXDEM_TEST_PANIC={v} is set (test hook)");
+    }
 }
 
 /// Put the checkpoint's state into `sim`, after checking that it fits the model.

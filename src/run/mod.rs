@@ -2,11 +2,13 @@
 
 pub mod checkpoint;
 pub mod driver;
+pub mod folder;
 pub mod guard;
 pub mod needs;
 pub mod observe;
 mod observe_plots;
 pub mod simulation;
+pub mod stop;
 pub mod timestep;
 
 pub use checkpoint::{Checkpoint, CheckpointError};

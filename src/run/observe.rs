@@ -30,7 +30,7 @@ use crate::output::vtk::{Points, particles_vtp, pvd, triangles_vtp};
 use crate::output::{BackgroundWriter, OutputError, Table, clump_id};
 
 /// The tables, in the order of [`ObserverState::bytes`].
-const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
+pub(crate) const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
 
 /// Where the measures stood at a checkpoint.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]

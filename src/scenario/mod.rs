@@ -33,6 +33,7 @@ mod fill;
 mod grain_rules;
 mod grains;
 mod grid;
+mod inputs;
 mod laws;
 mod load;
 mod measures;
@@ -42,6 +43,7 @@ mod validate;
 mod walls;
 
 pub use fill::MAX_GRAINS;
+pub use inputs::input_files;
 pub use load::{FORMAT_VERSION, ScenarioError, load_path, load_str, parse_str};
 pub use measures::DEFAULT_SNAPSHOTS;
 

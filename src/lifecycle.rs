@@ -22,7 +22,7 @@ static CONTEXT: Mutex<(Option<PathBuf>, Option<PathBuf>)> = Mutex::new((None, No
 pub fn lock(dir: &Path, create: bool) -> Result<File, String> {
     if create {
         std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+            .map_err(|e| mixdem::output::OutputError::new(dir, e).to_string())?;
     }
     let path = dir.join(LOCK_FILE);
     let mut f = OpenOptions::new()

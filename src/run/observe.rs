@@ -127,10 +127,12 @@ impl<'m> Observers<'m> {
             clear_frames(&dir.join("vtk"), "", ".vtp");
         }
         if !snapshot_times.is_empty() {
-            std::fs::create_dir_all(dir.join("png")).map_err(|e| OutputError::new(dir, e))?;
+            let png = dir.join("png");
+            std::fs::create_dir_all(&png).map_err(|e| OutputError::new(&png, e))?;
         }
         if model.measures.vtk_interval_s.is_some() {
-            std::fs::create_dir_all(dir.join("vtk")).map_err(|e| OutputError::new(dir, e))?;
+            let vtk = dir.join("vtk");
+            std::fs::create_dir_all(&vtk).map_err(|e| OutputError::new(&vtk, e))?;
         }
         Ok(Observers {
             model,

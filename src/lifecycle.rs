@@ -161,7 +161,8 @@ pub fn on_panic() {
 }
 
 /// SIGINT and SIGTERM ask the run to stop at its next batch end (`run::stop`); a second
-/// one ends the process at once (exit 128 + the signal).
+/// one ends the process at once (exit 128 + the signal, run.json `interrupted`; the files
+/// written so far are whole, each written atomically).
 pub fn catch_signals() -> std::io::Result<()> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
@@ -170,6 +171,11 @@ pub fn catch_signals() -> std::io::Result<()> {
         .spawn(move || {
             for sig in signals.forever() {
                 if mixdem::run::stop::requested().is_some() {
+                    let dir = CONTEXT.try_lock().ok().and_then(|c| c.1.clone());
+                    if let Some(d) = dir {
+                        let why = "stopped at once by a second signal, between two outputs";
+                        set_status(&d, "interrupted", Some(why));
+                    }
                     eprintln!("error: stopped at once by a second signal");
                     std::process::exit(128 + sig);
                 }

@@ -30,7 +30,7 @@ use crate::output::vtk::{Points, particles_vtp, pvd, triangles_vtp};
 use crate::output::{BackgroundWriter, OutputError, Table, clump_id};
 
 /// The tables, in the order of [`ObserverState::bytes`].
-const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
+pub(crate) const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
 
 /// Where the measures stood at a checkpoint.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -127,10 +127,12 @@ impl<'m> Observers<'m> {
             clear_frames(&dir.join("vtk"), "", ".vtp");
         }
         if !snapshot_times.is_empty() {
-            std::fs::create_dir_all(dir.join("png")).map_err(|e| OutputError::new(dir, e))?;
+            let png = dir.join("png");
+            std::fs::create_dir_all(&png).map_err(|e| OutputError::new(&png, e))?;
         }
         if model.measures.vtk_interval_s.is_some() {
-            std::fs::create_dir_all(dir.join("vtk")).map_err(|e| OutputError::new(dir, e))?;
+            let vtk = dir.join("vtk");
+            std::fs::create_dir_all(&vtk).map_err(|e| OutputError::new(&vtk, e))?;
         }
         Ok(Observers {
             model,

@@ -40,13 +40,18 @@ impl Outcome {
     }
 }
 
-/// Run mixdem with `args`, killed after `limit`; stdout is discarded, stderr kept.
+/// Run mixdem (`MIXDEM_FUZZ_BIN` if set, else the crate's binary) with `args`, killed
+/// after `limit`; stdout is discarded, stderr kept.
 pub fn mixdem(args: &[&str], limit: Duration) -> Outcome {
     use std::os::unix::process::ExitStatusExt;
     let err_file = tempfile_path("stderr");
     let err = std::fs::File::create(&err_file).expect("stderr file");
     let t0 = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_mixdem"))
+    let bin = std::env::var_os("MIXDEM_FUZZ_BIN").map_or_else(
+        || PathBuf::from(env!("CARGO_BIN_EXE_mixdem")),
+        PathBuf::from,
+    );
+    let mut child = Command::new(bin)
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::null())

@@ -1,0 +1,200 @@
+//! Runs of random valid scenarios and of the scenes at the edges of the engine's arrays
+//! (no walls, one grain, no contacts, a wall gone at t = 0, every grain gone through the
+//! sink, clumps only, a mesh far from every grain): no panic, no hang, no abort, exit 0
+//! or 3 (unstable is a fair outcome of random physics), finite CSVs.
+//!
+//! The fuzzer's default suite runs 200 scenarios; `fuzz_many` (ignored) runs
+//! `MIXDEM_FUZZ_RUNS` (default 5000) from seed `MIXDEM_FUZZ_SEED` (default 1000000). A
+//! failing scenario is written to `CARGO_TARGET_TMPDIR/fuzz-failures/` with its replay
+//! command. `MIXDEM_FUZZ_BIN` names another mixdem binary to run (a copy, so that a
+//! long fuzz is not disturbed by a rebuild).
+
+#[path = "fuzz/run.rs"]
+mod run;
+#[path = "fuzz/scene.rs"]
+mod scene;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// A run past this is a hang (the scenes take well under a second).
+const LIMIT: Duration = Duration::from_secs(60);
+/// Backend × worker threads of each scenario.
+const VARIANTS: [(&str, &str); 4] = [
+    ("rapier", "1"),
+    ("rapier", "2"),
+    ("kernel", "1"),
+    ("kernel", "2"),
+];
+
+/// Run `file` for `steps` steps on one variant; the outcome, its class ("0", "3", or a
+/// failure) and the output folder.
+fn run_variant(
+    file: &Path,
+    steps: u64,
+    (backend, threads): (&str, &str),
+    tag: &str,
+) -> (String, Option<String>) {
+    let out = run::tmp_dir(&format!("{tag}-{backend}-{threads}"));
+    let steps = steps.to_string();
+    let o = run::mixdem(
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--steps",
+            &steps,
+            "--quiet",
+            "--backend",
+            backend,
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        LIMIT,
+    );
+    let class = if o.timed_out {
+        "hang".to_string()
+    } else if let Some(s) = o.signal {
+        format!("signal {s}")
+    } else if o.panicked() {
+        "panic".to_string()
+    } else {
+        o.code.map_or("none".into(), |c| c.to_string())
+    };
+    let failure = match class.as_str() {
+        "0" => run::check_csvs(&out).err(),
+        "3" => None,
+        _ => Some(o.describe()),
+    }
+    .map(|why| {
+        format!(
+            "{class}: mixdem run {} --steps {steps} --backend {backend} --threads {threads}: {why}",
+            file.display()
+        )
+    });
+    let _ = std::fs::remove_dir_all(&out);
+    (class, failure)
+}
+
+/// What one scenario gave.
+#[derive(Default)]
+struct Case {
+    refused: Option<String>,
+    classes: Vec<String>,
+    failures: Vec<String>,
+}
+
+fn fuzz_one(seed: u64, fail_dir: &Path) -> Case {
+    let text = scene::scenario(seed);
+    if let Err(e) = mixdem::scenario::load_str(&text, Path::new("fuzz.json")) {
+        return Case {
+            refused: Some(e.to_string()),
+            ..Case::default()
+        };
+    }
+    let file = run::tmp_dir(&format!("scene-{seed}")).join(format!("fuzz-{seed}.json"));
+    std::fs::write(&file, &text).unwrap();
+    let mut case = Case::default();
+    for v in VARIANTS {
+        let (class, failure) = run_variant(&file, 50, v, &format!("fuzz-{seed}"));
+        case.classes.push(class);
+        case.failures.extend(failure);
+    }
+    if !case.failures.is_empty() {
+        std::fs::create_dir_all(fail_dir).unwrap();
+        let keep = fail_dir.join(format!("fuzz-{seed}.json"));
+        std::fs::write(&keep, &text).unwrap();
+        case.failures = case
+            .failures
+            .iter()
+            .map(|f| {
+                format!(
+                    "seed {seed}: {}\n  scenario: {}\n  replay: MIXDEM_FUZZ_SEED={seed} MIXDEM_FUZZ_RUNS=1 \
+                     cargo test --release --test fuzz_runs fuzz_many -- --ignored --nocapture",
+                    f.replace(file.to_str().unwrap(), keep.to_str().unwrap()),
+                    keep.display()
+                )
+            })
+            .collect();
+    }
+    let _ = std::fs::remove_dir_all(file.parent().unwrap());
+    case
+}
+
+/// Fuzz `count` scenarios from seed `first` on 2 test threads; asserts the outcome.
+fn fuzz(first: u64, count: u64) {
+    let t0 = Instant::now();
+    let fail_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+    let seeds: Vec<u64> = (first..first + count).collect();
+    let cases = run::par_map(&seeds, 2, |&seed| {
+        if (seed - first) % 250 == 0 {
+            eprintln!("fuzz: seed {seed} ({:.0} s)", t0.elapsed().as_secs_f64());
+        }
+        let case = fuzz_one(seed, &fail_dir);
+        for f in &case.failures {
+            eprintln!("fuzz: FAILED {f}");
+        }
+        case
+    });
+    let mut codes: BTreeMap<String, usize> = BTreeMap::new();
+    let mut refused = Vec::new();
+    let mut failures = Vec::new();
+    for (seed, c) in seeds.iter().zip(&cases) {
+        if let Some(r) = &c.refused {
+            refused.push(format!("seed {seed}: {r}"));
+        }
+        for k in &c.classes {
+            *codes.entry(k.clone()).or_default() += 1;
+        }
+        failures.extend(c.failures.iter().cloned());
+    }
+    let runs: usize = codes.values().sum();
+    eprintln!(
+        "fuzz: {count} scenarios from seed {first}: {} refused by the loader, {runs} runs, \
+         exit classes {codes:?}, {:.0} s",
+        refused.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for r in &refused {
+        eprintln!("  refused: {r}");
+    }
+    assert!(
+        failures.is_empty(),
+        "{} failed runs:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        (refused.len() as f64) < 0.05 * count as f64,
+        "the generator made {} of {count} scenarios the loader refuses",
+        refused.len()
+    );
+    let unstable = codes.get("3").copied().unwrap_or(0);
+    assert!(
+        2 * unstable < runs,
+        "{unstable} of {runs} runs went unstable: the generator's scenes are too wild"
+    );
+}
+
+fn env_u64(name: &str, default: u64) -> u64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+#[test]
+fn fuzz_200_random_scenarios_on_both_backends_and_thread_counts() {
+    fuzz(0, 200);
+}
+
+#[test]
+#[ignore = "thousands of runs: an hour or more"]
+fn fuzz_many() {
+    fuzz(
+        env_u64("MIXDEM_FUZZ_SEED", 1_000_000),
+        env_u64("MIXDEM_FUZZ_RUNS", 5000),
+    );
+}

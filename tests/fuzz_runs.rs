@@ -198,3 +198,117 @@ fn fuzz_many() {
         env_u64("MIXDEM_FUZZ_RUNS", 5000),
     );
 }
+
+/// A scene at an edge of the engine's arrays: `grains`, `walls` and `extra` (more
+/// top-level keys) around a common material and run section (`run` keys added).
+fn edge_scene(grains: &str, walls: &str, run: &str, extra: &str) -> String {
+    format!(
+        r#"{{"version": 1, "materials": [{{"name": "g", "young_pa": 1e7, "poisson": 0.3,
+            "density_kg_m3": 2500, "restitution": 0.5, "mu_static": 0.5}}],
+          "species": ["a", "b"], {extra}
+          "grains": [{grains}], "walls": [{walls}],
+          "run": {{"duration_s": 0.01, "output_interval_s": 1e-5 {run}}},
+          "measures": {{"mixing": {{"min_count": 1}}, "axis": {{"point_m": [0.05, 0, 0.05],
+            "direction": [0, 1, 0]}}, "snapshots": {{"times_s": [0, 1e-4], "size_px": 64}},
+            "vtk_interval_s": 2e-5}}}}"#
+    )
+}
+
+/// Run an edge scene 200 steps on every variant and on 8 kernel threads (more workers
+/// than grains): each must end with exit 0 and finite CSVs.
+fn edge(name: &str, text: &str) {
+    mixdem::scenario::load_str(text, Path::new("edge.json")).expect("a valid scene");
+    let file = run::tmp_dir(&format!("edge-{name}")).join(format!("{name}.json"));
+    std::fs::write(&file, text).unwrap();
+    let failures: Vec<String> = VARIANTS
+        .iter()
+        .chain(&[("kernel", "8")])
+        .filter_map(|&v| {
+            let (class, failure) = run_variant(&file, 200, v, name);
+            failure.or((class != "0").then(|| format!("{v:?}: exit {class}")))
+        })
+        .collect();
+    let _ = std::fs::remove_dir_all(file.parent().unwrap());
+    assert!(failures.is_empty(), "{name}:\n{}", failures.join("\n"));
+}
+
+const ONE: &str = r#"{"explicit": [{"position_m": [0.05, 0.05, 0.05], "diameter_m": 0.01}],
+    "material": "g"}"#;
+const BOX: &str = r#"{"name": "bin", "material": "g",
+    "box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}}"#;
+
+#[test]
+fn edge_no_walls() {
+    edge("no-walls", &edge_scene(ONE, "", "", ""));
+}
+
+#[test]
+fn edge_one_grain_in_a_box() {
+    edge("one-grain", &edge_scene(ONE, BOX, "", ""));
+}
+
+#[test]
+fn edge_grains_that_never_touch() {
+    let far = r#"{"explicit": [
+        {"position_m": [0, 0, 0], "diameter_m": 0.01, "species": "b"},
+        {"position_m": [1, 0, 0], "diameter_m": 0.01},
+        {"position_m": [0, 1, 0], "diameter_m": 0.002}], "material": "g"}"#;
+    edge(
+        "no-contacts",
+        &edge_scene(far, "", "", r#""gravity_m_s2": [0, 0, 0],"#),
+    );
+}
+
+#[test]
+fn edge_every_wall_removed_at_the_start() {
+    let walls = r#"{"name": "bin", "material": "g", "removed_at_s": 0,
+          "box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}},
+        {"name": "drum", "material": "g", "removed_at_s": 0,
+          "mesh": {"generate": {"kind": "drum", "params": {"radius_m": 0.09, "segments": 16}},
+                   "translate_m": [0.05, 0, 0.05]},
+          "motion": {"rotation": {"point_m": [0.05, 0, 0.05], "axis": [0, 1, 0], "rpm": 30}}},
+        {"name": "floor", "material": "g", "removed_at_s": 0,
+          "plane": {"point_m": [0, 0, 0], "normal": [0, 0, 1]}}"#;
+    edge("walls-removed", &edge_scene(ONE, walls, "", ""));
+}
+
+#[test]
+fn edge_every_grain_gone_through_the_sink() {
+    let fill = r#"{"fill": {"box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.1]}},
+        "size": {"mono": {"diameter_m": 0.01}}, "count": 20, "material": "g",
+        "species": {"split": {"axis": "x", "at_m": 0.05, "below": "a", "above": "b"}}}"#;
+    edge(
+        "all-sunk",
+        &edge_scene(fill, BOX, r#", "sink_below_z_m": 1.0"#, ""),
+    );
+}
+
+#[test]
+fn edge_every_clump_gone_through_the_sink() {
+    let clumps = r#"{"explicit": [{"position_m": [0.05, 0.05, 0.05]},
+        {"position_m": [0.05, 0.05, 0.08]}], "clump": "tetra", "material": "g"}"#;
+    let templates = r#""clumps": [{"name": "tetra",
+        "tetrahedron": {"diameter_m": 0.008, "spacing_m": 0.006}}],"#;
+    edge(
+        "clumps-sunk",
+        &edge_scene(clumps, BOX, r#", "sink_below_z_m": 1.0"#, templates),
+    );
+}
+
+#[test]
+fn edge_clumps_only() {
+    let clumps = r#"{"explicit": [{"position_m": [0.05, 0.05, 0.05],
+        "orientation": {"axis": [1, 1, 0], "angle_deg": 30}}], "clump": "rod", "material": "g"}"#;
+    let templates = r#""clumps": [{"name": "rod",
+        "rod": {"count": 3, "diameter_m": 0.008, "overlap": 0.2}}],"#;
+    edge("clumps-only", &edge_scene(clumps, BOX, "", templates));
+}
+
+#[test]
+fn edge_a_mesh_far_from_every_grain() {
+    let walls = r#"{"name": "drum", "material": "g",
+        "mesh": {"generate": {"kind": "drum", "params": {"segments": 16}},
+                 "translate_m": [100, 0, 0]},
+        "motion": {"rotation": {"point_m": [100, 0, 0], "axis": [0, 1, 0], "rpm": 30}}}"#;
+    edge("far-mesh", &edge_scene(ONE, walls, "", ""));
+}

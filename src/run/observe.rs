@@ -281,7 +281,10 @@ impl<'m> Observers<'m> {
                 .filter(|&k| p.present[k])
                 .map(|k| (p.x[k], self.state.tracer[k]))
                 .unzip();
-            let row = match lacey(&pts, &tr, m.cell_m, m.min_count) {
+            // every used cell holding one grain leaves the index 0/0: no value, as with no
+            // used cell at all
+            let row = match lacey(&pts, &tr, m.cell_m, m.min_count).filter(|l| l.lacey.is_finite())
+            {
                 Some(l) => {
                     if l.lacey >= m.threshold {
                         self.state.mixed_since.get_or_insert(t);

@@ -35,25 +35,25 @@ fn run_variant(
     steps: u64,
     (backend, threads): (&str, &str),
     tag: &str,
+    extra: &[&str],
 ) -> (String, Option<String>) {
     let out = run::tmp_dir(&format!("{tag}-{backend}-{threads}"));
     let steps = steps.to_string();
-    let o = run::mixdem(
-        &[
-            "run",
-            file.to_str().unwrap(),
-            "--steps",
-            &steps,
-            "--quiet",
-            "--backend",
-            backend,
-            "--threads",
-            threads,
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        LIMIT,
-    );
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--steps",
+        &steps,
+        "--quiet",
+        "--backend",
+        backend,
+        "--threads",
+        threads,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = run::mixdem(&args, LIMIT);
     let class = if o.timed_out {
         "hang".to_string()
     } else if let Some(s) = o.signal {
@@ -70,8 +70,9 @@ fn run_variant(
     }
     .map(|why| {
         format!(
-            "{class}: mixdem run {} --steps {steps} --backend {backend} --threads {threads}: {why}",
-            file.display()
+            "{class}: mixdem run {} --steps {steps} --backend {backend} --threads {threads} {}: {why}",
+            file.display(),
+            extra.join(" ")
         )
     });
     let _ = std::fs::remove_dir_all(&out);
@@ -96,9 +97,14 @@ fn fuzz_one(seed: u64, fail_dir: &Path) -> Case {
     }
     let file = run::tmp_dir(&format!("scene-{seed}")).join(format!("fuzz-{seed}.json"));
     std::fs::write(&file, &text).unwrap();
+    // a fixed dt may be past the stability limit, which `run` refuses (exit 2) unless
+    // told to go on: then the blow-up is caught by the guard (exit 3)
+    let fixed_dt =
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()["run"]["dt_s"].is_number();
+    let extra: &[&str] = if fixed_dt { &["--allow-unstable"] } else { &[] };
     let mut case = Case::default();
     for v in VARIANTS {
-        let (class, failure) = run_variant(&file, 50, v, &format!("fuzz-{seed}"));
+        let (class, failure) = run_variant(&file, 50, v, &format!("fuzz-{seed}"), extra);
         case.classes.push(class);
         case.failures.extend(failure);
     }
@@ -129,7 +135,7 @@ fn fuzz(first: u64, count: u64) {
     let fail_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
     let seeds: Vec<u64> = (first..first + count).collect();
     let cases = run::par_map(&seeds, 2, |&seed| {
-        if (seed - first) % 250 == 0 {
+        if (seed - first).is_multiple_of(250) {
             eprintln!("fuzz: seed {seed} ({:.0} s)", t0.elapsed().as_secs_f64());
         }
         let case = fuzz_one(seed, &fail_dir);
@@ -224,7 +230,7 @@ fn edge(name: &str, text: &str) {
         .iter()
         .chain(&[("kernel", "8")])
         .filter_map(|&v| {
-            let (class, failure) = run_variant(&file, 200, v, name);
+            let (class, failure) = run_variant(&file, 200, v, name, &[]);
             failure.or((class != "0").then(|| format!("{v:?}: exit {class}")))
         })
         .collect();

@@ -379,7 +379,7 @@ pub fn scenario(seed: u64) -> String {
         }
         let budget = 100u64.saturating_sub(total).max(1) / (n_src - k);
         let vol = sp.l * sp.l * (z1 - z0);
-        let cap = ((0.12 * vol / (0.5236 * dmax.powi(3))) as u64).min(budget);
+        let cap = ((0.12 * vol / (std::f64::consts::FRAC_PI_6 * dmax.powi(3))) as u64).min(budget);
         if g.chance(0.2) || cap == 0 || dmax >= slab.min(sp.l) {
             // explicit grains along a row in the middle of the slab
             let n = g.int(1, 5).min((sp.l / (1.2 * dmax)) as u64).max(1);

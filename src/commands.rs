@@ -107,13 +107,18 @@ pub fn compare(
     };
     let result = match &against {
         None => compare::compare_backends(model, duration, tol, threads),
-        Some(dir) => {
-            let frames = compare::external::load_frames(dir)?;
-            compare::compare_external(model, duration, tol, backend, threads, &frames)
-        }
+        Some(dir) => compare::external::load_frames(dir)
+            .map_err(compare::CompareError::from)
+            .and_then(|frames| {
+                compare::compare_external(model, duration, tol, backend, threads, &frames)
+            }),
     };
     let report = match result {
         Ok(r) => r,
+        Err(e @ (compare::CompareError::External(_) | compare::CompareError::GrainCount { .. })) => {
+            eprintln!("error: --against: {e}");
+            return Ok(ExitCode::from(2));
+        }
         Err(e) => {
             eprintln!("error: {}: {e}", path.display());
             return Ok(ExitCode::from(2));

@@ -14,6 +14,8 @@ pub struct Frame {
     pub radius: Vec<f64>,
     /// Positions (m).
     pub x: Vec<Vec3>,
+    /// The file it was read from.
+    pub path: PathBuf,
 }
 
 /// An external output could not be read.
@@ -32,6 +34,9 @@ pub enum ExternalError {
         "no particle frames in {0}: expected mixdem particle CSVs (NNNNNN.csv, or particles/NNNNNN.csv) or LIGGGHTS dump files (dump*.txt)"
     )]
     Empty(PathBuf),
+    /// A malformed LIGGGHTS dump file (the error names the file and line).
+    #[error(transparent)]
+    Dump(#[from] crate::export::ExportError),
     /// A malformed file.
     #[error("{path}:{line}: {problem}")]
     Format {
@@ -120,6 +125,7 @@ pub fn read_csv_frame(path: &Path) -> Result<Frame, ExternalError> {
     }
     rows.sort_by_key(|r| r.0);
     Ok(Frame {
+        path: path.to_path_buf(),
         ids: rows.iter().map(|r| r.0).collect(),
         radius: rows.iter().map(|r| r.1).collect(),
         x: rows.iter().map(|r| r.2).collect(),
@@ -138,15 +144,12 @@ pub fn load_frames(dir: &Path) -> Result<Vec<Frame>, ExternalError> {
     if files.iter().any(is_dump) {
         let mut frames = Vec::new();
         for f in files.iter().filter(|p| is_dump(p)) {
-            let d = crate::export::read_liggghts_dump(f).map_err(|e| ExternalError::Format {
-                path: f.clone(),
-                line: 0,
-                problem: e.to_string(),
-            })?;
+            let d = crate::export::read_liggghts_dump(f)?;
             let x = d.x.iter().map(|p| Vec3::from_array(*p)).collect();
             frames.push((
                 d.step,
                 Frame {
+                    path: f.clone(),
                     ids: d.ids,
                     radius: d.radius,
                     x,

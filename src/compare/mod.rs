@@ -12,7 +12,10 @@
 //! - **bulk statistics** at every output: kinetic energy, contacts, coordination number and
 //!   packing fraction (both measured geometrically from positions, `measure`).
 
+mod error;
 pub mod external;
+
+pub use error::{CompareError, MAX_STEPS, check_duration, steps_for};
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -91,9 +94,11 @@ pub struct CompareReport {
     pub tolerances: Tolerances,
     /// Largest RMS difference over the horizon (diameters).
     pub horizon_rms_over_d: f64,
-    /// Relative difference of the final packing fractions.
+    /// Relative difference of the final packing fractions: NaN where neither run's bed
+    /// could be sampled (the check is then not made), infinite where only one could.
     pub packing_rel: f64,
-    /// Relative difference of the final coordination numbers.
+    /// Relative difference of the final coordination numbers (NaN, infinite: as
+    /// `packing_rel`).
     pub coordination_rel: f64,
     /// Every check passed.
     pub pass: bool,
@@ -124,20 +129,24 @@ impl CompareReport {
                 t.horizon_steps
             );
         }
-        let _ = writeln!(
-            s,
-            "  {} final packing fraction: relative difference {:.3}% (tolerance {:.1}%)",
-            ok(self.packing_rel <= t.packing_rel),
-            100.0 * self.packing_rel,
-            100.0 * t.packing_rel
-        );
-        let _ = writeln!(
-            s,
-            "  {} final mean coordination: relative difference {:.3}% (tolerance {:.1}%)",
-            ok(self.coordination_rel <= t.coordination_rel),
-            100.0 * self.coordination_rel,
-            100.0 * t.coordination_rel
-        );
+        let last = self.rows.last().copied().unwrap_or_default();
+        let stats = [
+            (
+                "final packing fraction",
+                self.packing_rel,
+                t.packing_rel,
+                last.packing,
+            ),
+            (
+                "final mean coordination",
+                self.coordination_rel,
+                t.coordination_rel,
+                last.coordination,
+            ),
+        ];
+        for (what, rel, tol, values) in stats {
+            let _ = writeln!(s, "  {}", stat_line(what, rel, tol, values, &self.names));
+        }
         if !self.rows.is_empty() && self.rows.iter().all(|r| r.rms_dev_over_d == 0.0) {
             let _ = writeln!(
                 s,
@@ -159,12 +168,47 @@ impl CompareReport {
     }
 }
 
+/// The relative difference of `a` and `b`: 0 when equal (both 0 included), NaN when
+/// neither is a number (not measured in either run), infinite when only one is.
 fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => f64::NAN,
+        (true, false) | (false, true) => f64::INFINITY,
+        _ if a == b => 0.0,
+        _ => (a - b).abs() / a.abs().max(b.abs()),
     }
+}
+
+/// A check passes when within `tol`, or when neither run measured it (`rel` NaN).
+fn within(rel: f64, tol: f64) -> bool {
+    rel.is_nan() || rel <= tol
+}
+
+/// One statistic's line of the verdict: a defined figure in every case.
+fn stat_line(what: &str, rel: f64, tol: f64, values: [f64; 2], names: &[String; 2]) -> String {
+    let ok = if within(rel, tol) { "ok  " } else { "FAIL" };
+    let tol = 100.0 * tol;
+    if rel.is_nan() {
+        return format!("{ok} {what}: n/a (not measurable in either run: too few grains to sample)");
+    }
+    if rel.is_infinite() {
+        let side = |k: usize| {
+            if values[k].is_nan() {
+                format!("{}: not measurable", names[k])
+            } else {
+                format!("{}: {:.4}", names[k], values[k])
+            }
+        };
+        return format!(
+            "{ok} {what}: measured in one run only ({}, {}; tolerance {tol:.1}%)",
+            side(0),
+            side(1)
+        );
+    }
+    format!(
+        "{ok} {what}: relative difference {:.3}% (tolerance {tol:.1}%)",
+        100.0 * rel
+    )
 }
 
 /// Finish a report from its rows.
@@ -178,8 +222,8 @@ pub fn finish(
     let packing_rel = rel(last.packing[0], last.packing[1]);
     let coordination_rel = rel(last.coordination[0], last.coordination[1]);
     let pass = horizon_rms <= tolerances.rms_over_d
-        && packing_rel <= tolerances.packing_rel
-        && coordination_rel <= tolerances.coordination_rel;
+        && within(packing_rel, tolerances.packing_rel)
+        && within(coordination_rel, tolerances.coordination_rel);
     CompareReport {
         names,
         tolerances,
@@ -197,13 +241,14 @@ pub fn compare_backends(
     duration_s: Option<f64>,
     tol: Tolerances,
     threads: Option<usize>,
-) -> Result<CompareReport, timestep::UnstableTimeStep> {
+) -> Result<CompareReport, CompareError> {
+    check_duration(duration_s)?;
     let laws = crate::contact::PairTable::new(model);
     let dt = timestep::choose(model, &laws, false)?.dt_s;
+    let total = model.control.settle_s + duration_s.unwrap_or(model.control.duration_s);
+    let steps = steps_for(total, dt)?;
     let kinds = [BackendKind::Rapier, BackendKind::Kernel];
     let mut sims = kinds.map(|k| Simulation::new(model, make_backend(k, model, threads), dt));
-    let total = model.control.settle_s + duration_s.unwrap_or(model.control.duration_s);
-    let steps = (total / dt).ceil() as u64;
     let every = ((model.control.output_interval_s / dt).round() as u64).max(1);
     let d_mean = 2.0 * model.grains.radius.iter().sum::<f64>() / model.grains.len().max(1) as f64;
     let mut horizon_rms: f64 = 0.0;
@@ -300,15 +345,22 @@ pub fn compare_external(
     backend: BackendKind,
     threads: Option<usize>,
     frames: &[external::Frame],
-) -> Result<CompareReport, timestep::UnstableTimeStep> {
+) -> Result<CompareReport, CompareError> {
+    check_duration(duration_s)?;
+    if let Some(f) = frames.iter().find(|f| f.x.len() != model.grains.len()) {
+        return Err(CompareError::GrainCount {
+            path: f.path.clone(),
+            theirs: f.x.len(),
+            ours: model.grains.len(),
+        });
+    }
     let laws = crate::contact::PairTable::new(model);
     let dt = timestep::choose(model, &laws, false)?.dt_s;
+    let total = model.control.settle_s + duration_s.unwrap_or(model.control.duration_s);
+    let steps = steps_for(total, dt)?;
     let mut sim = Simulation::new(model, make_backend(backend, model, threads), dt);
     let d_mean = 2.0 * model.grains.radius.iter().sum::<f64>() / model.grains.len().max(1) as f64;
     let rms = |x: &[crate::math::Vec3], f: &external::Frame| {
-        if f.x.len() != x.len() {
-            return f64::INFINITY;
-        }
         (x.iter()
             .zip(&f.x)
             .map(|(p, q)| (*p - *q).length_squared())
@@ -344,8 +396,7 @@ pub fn compare_external(
         ],
     };
     let r0 = row_of(&sim, first);
-    let total = model.control.settle_s + duration_s.unwrap_or(model.control.duration_s);
-    for _ in 0..(total / dt).ceil() as u64 {
+    for _ in 0..steps {
         sim.step();
     }
     let r1 = row_of(&sim, last);

@@ -60,17 +60,18 @@ pub(crate) fn parse_dump(text: &str, path: &Path) -> Result<DumpFrame, ExportErr
             );
         } else if item == "NUMBER OF ATOMS" {
             let (n, v) = next("the atom count")?;
-            count = Some(
+            count = Some((
                 v.parse::<usize>()
                     .map_err(|_| bad(n, format!("atom count {v:?} is not an integer")))?,
-            );
+                n,
+            ));
         } else if item.starts_with("BOX BOUNDS") {
             for _ in 0..3 {
                 next("the three box bound lines")?;
             }
         } else if let Some(cols) = item.strip_prefix("ATOMS") {
             let step = step.ok_or_else(|| bad(n, "no ITEM: TIMESTEP before ITEM: ATOMS".into()))?;
-            let count = count
+            let (count, count_line) = count
                 .ok_or_else(|| bad(n, "no ITEM: NUMBER OF ATOMS before ITEM: ATOMS".into()))?;
             let names: Vec<&str> = cols.split_whitespace().collect();
             let col = |want: &'static str, alt: &str| -> Result<usize, ExportError> {
@@ -92,6 +93,19 @@ pub(crate) fn parse_dump(text: &str, path: &Path) -> Result<DumpFrame, ExportErr
                 col("vy", "vy")?,
                 col("vz", "vz")?,
             ];
+            // each row holds at least one character and one separator per column: a
+            // count the file cannot hold is refused before anything is allocated for it
+            let most = text.len() / (2 * names.len().max(1));
+            if count > most {
+                return Err(bad(
+                    count_line,
+                    format!(
+                        "ITEM: NUMBER OF ATOMS declares {count} atoms, but the file ({} bytes) can hold                          at most {most} rows of {} columns",
+                        text.len(),
+                        names.len()
+                    ),
+                ));
+            }
             let mut rows: Vec<(u64, f64, [f64; 3], [f64; 3])> = Vec::with_capacity(count);
             for k in 0..count {
                 let (n, l) = next("the last atom row")

@@ -180,7 +180,7 @@ pub enum GenerateError {
         /// Its parts.
         known: String,
     },
-    /// A value out of range.
+    /// A value out of range, or one that does not fit the others.
     #[error("{kind}: {param} = {value} {why}")]
     Value {
         /// The kind.
@@ -192,6 +192,18 @@ pub enum GenerateError {
         /// What is wrong and what would do.
         why: String,
     },
+}
+
+impl GenerateError {
+    /// The parameter at fault, for errors about one parameter's value.
+    pub fn param(&self) -> Option<&str> {
+        match self {
+            GenerateError::Value { param, .. } | GenerateError::UnknownParam { param, .. } => {
+                Some(param)
+            }
+            _ => None,
+        }
+    }
 }
 
 fn list(names: impl Iterator<Item = &'static str>) -> String {
@@ -213,21 +225,24 @@ pub fn kind(name: &str) -> Result<&'static Kind, GenerateError> {
 }
 
 /// The parameters of a generation: the kind's defaults with `given` over them.
-struct Params<'a> {
-    kind: &'a Kind,
-    values: BTreeMap<&'static str, f64>,
+pub(super) struct Params<'a> {
+    /// The generator.
+    pub(super) kind: &'a Kind,
+    /// Every parameter's value.
+    pub(super) values: BTreeMap<&'static str, f64>,
 }
 
 impl Params<'_> {
-    fn get(&self, name: &str) -> f64 {
+    pub(super) fn get(&self, name: &str) -> f64 {
         self.values[name]
     }
 
+    /// A count, already checked to be a whole number in range (`mixer_limits`).
     fn count(&self, name: &str) -> u32 {
-        self.values[name].round() as u32
+        self.values[name] as u32
     }
 
-    fn fail(&self, param: &str, why: &str) -> GenerateError {
+    pub(super) fn fail(&self, param: &str, why: &str) -> GenerateError {
         GenerateError::Value {
             kind: self.kind.name.into(),
             param: param.into(),
@@ -255,24 +270,7 @@ pub fn generate(
         values.insert(slot.0, *v);
     }
     let p = Params { kind, values };
-    for &(param, _, _) in kind.params {
-        let v = p.get(param);
-        let zero_ok = matches!(
-            param,
-            "lifters" | "spokes" | "orifice_radius_m" | "clearance_m"
-        );
-        if !v.is_finite() || v < 0.0 || (v == 0.0 && !zero_ok) {
-            let why = if zero_ok {
-                "must be ≥ 0"
-            } else {
-                "must be > 0"
-            };
-            return Err(p.fail(param, why));
-        }
-    }
-    if kind.params.iter().any(|q| q.0 == "segments") && p.count("segments") < 8 {
-        return Err(p.fail("segments", "is too coarse: use at least 8 facets"));
-    }
+    super::mixer_limits::check(&p)?;
     let parts = match name {
         "drum" | "mill" => vec![("vessel", drum(&p)?)],
         "double_cone" => vec![("vessel", double_cone(&p)?)],

@@ -5,6 +5,7 @@ pub mod generate;
 pub mod mesh;
 pub mod mesh_contact;
 pub mod mesh_io;
+pub mod mixer_limits;
 pub mod mixers;
 pub mod shapes;
 pub mod triangle;

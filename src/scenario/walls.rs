@@ -317,8 +317,12 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
         (Some(file), None) => mesh_file(cx, field, file)?,
         (None, Some(g)) => {
             let data = generate_part(&g.kind, &g.part, &g.params).map_err(|e| {
+                let at = match e.param() {
+                    Some(param) => format!("{field}.generate.params.{param}"),
+                    None => format!("{field}.generate"),
+                };
                 cx.invalid(
-                    format!("{field}.generate"),
+                    at,
                     e.to_string(),
                     "`mixdem mesh` lists the kinds, their parts and parameters",
                 )

@@ -115,7 +115,9 @@ pub fn compare(
     };
     let report = match result {
         Ok(r) => r,
-        Err(e @ (compare::CompareError::External(_) | compare::CompareError::GrainCount { .. })) => {
+        Err(
+            e @ (compare::CompareError::External(_) | compare::CompareError::GrainCount { .. }),
+        ) => {
             eprintln!("error: --against: {e}");
             return Ok(ExitCode::from(2));
         }

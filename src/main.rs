@@ -296,13 +296,24 @@ fn real_main() -> anyhow::Result<ExitCode> {
             threads,
             liggghts,
         } => {
+            if let Err(e) = mixdem::compare::check_duration(duration) {
+                eprintln!("error: {e}");
+                return Ok(ExitCode::from(2));
+            }
             let Some(model) = load(&path) else {
                 return Ok(ExitCode::from(2));
             };
             let against = match (liggghts, against) {
                 (true, _) => {
                     let out_dir = compare_dir(&out, &model);
-                    Some(run_liggghts(&model, duration, &out_dir.join("liggghts"))?)
+                    match run_liggghts(&model, duration, &out_dir.join("liggghts")) {
+                        Ok(dumps) => Some(dumps),
+                        Err(e) if e.downcast_ref::<mixdem::compare::CompareError>().is_some() => {
+                            eprintln!("error: {}: {e:#}", path.display());
+                            return Ok(ExitCode::from(2));
+                        }
+                        Err(e) => return Err(e),
+                    }
                 }
                 (false, a) => a,
             };
@@ -328,6 +339,10 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     duration,
                 },
         } => {
+            if let Err(e) = mixdem::compare::check_duration(duration) {
+                eprintln!("error: {e}");
+                return Ok(ExitCode::from(2));
+            }
             let Some(model) = load(&path) else {
                 return Ok(ExitCode::from(2));
             };
@@ -559,7 +574,7 @@ fn export_liggghts(
     let laws = mixdem::contact::PairTable::new(model);
     let dt = run::timestep::choose(model, &laws, false)?.dt_s;
     let total = model.control.settle_s + duration.unwrap_or(model.control.duration_s);
-    let steps = (total / dt).ceil() as u64;
+    let steps = mixdem::compare::steps_for(total, dt)?;
     let every = ((model.control.output_interval_s / dt).round() as u64).max(1);
     Ok(mixdem::export::export_liggghts(
         model, dt, steps, every, dir,

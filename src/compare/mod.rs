@@ -189,7 +189,9 @@ fn stat_line(what: &str, rel: f64, tol: f64, values: [f64; 2], names: &[String; 
     let ok = if within(rel, tol) { "ok  " } else { "FAIL" };
     let tol = 100.0 * tol;
     if rel.is_nan() {
-        return format!("{ok} {what}: n/a (not measurable in either run: too few grains to sample)");
+        return format!(
+            "{ok} {what}: n/a (not measurable in either run: too few grains to sample)"
+        );
     }
     if rel.is_infinite() {
         let side = |k: usize| {

@@ -47,7 +47,14 @@ pub struct ExportReport {
     pub notes: Vec<String>,
 }
 
-fn check_args(dt_s: f64, dump_every: u64) -> Result<(), ExportError> {
+fn check_args(dt_s: f64, steps: u64, dump_every: u64) -> Result<(), ExportError> {
+    if steps == 0 {
+        return Err(ExportError::Argument {
+            name: "steps",
+            value: "0".into(),
+            fix: "run at least 1 step (a positive duration)",
+        });
+    }
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(ExportError::Argument {
             name: "dt_s",
@@ -133,7 +140,7 @@ pub fn export_liggghts(
     dump_every: u64,
     out_dir: &Path,
 ) -> Result<ExportReport, ExportError> {
-    check_args(dt_s, dump_every)?;
+    check_args(dt_s, steps, dump_every)?;
     let g = &model.grains;
     if let Some(first) = g.rotation_locked.iter().position(|&l| l) {
         return Err(ExportError::RotationLocked {

@@ -87,7 +87,14 @@ fn triangles(p: &Params<'_>) -> (f64, &'static str) {
         "ribbon" => {
             let steps = (s * n("turns")).ceil().max(8.0);
             let t = 6.0 * s + 8.0 * steps + 8.0 + 64.0 + 12.0 * n("spokes");
-            (t, if n("turns") > 1.0 { "turns" } else { "segments" })
+            (
+                t,
+                if n("turns") > 1.0 {
+                    "turns"
+                } else {
+                    "segments"
+                },
+            )
         }
         _ => (4.0 * s, "segments"),
     }
@@ -116,9 +123,7 @@ fn fits(p: &Params<'_>) -> Result<(), GenerateError> {
                 let most = 2.0 * (r * r - (r - h).powi(2)).sqrt();
                 return Err(p.fail(
                     "lifter_width_m",
-                    &format!(
-                        "sticks out of the shell (radius_m = {r}): make it below {most:.4} m"
-                    ),
+                    &format!("sticks out of the shell (radius_m = {r}): make it below {most:.4} m"),
                 ));
             }
             // side by side round the inner circle, without overlapping
@@ -157,7 +162,9 @@ fn fits(p: &Params<'_>) -> Result<(), GenerateError> {
             if rb < rv && rb.hypot(0.5 * tb) >= rv {
                 return Err(p.fail(
                     "blade_thickness_m",
-                    &format!("puts the blade's corners through the vessel wall (vessel_radius_m = {rv})"),
+                    &format!(
+                        "puts the blade's corners through the vessel wall (vessel_radius_m = {rv})"
+                    ),
                 ));
             }
             if rs >= rb {

@@ -230,12 +230,14 @@ enum BenchCommand {
         /// The LIGGGHTS input of the bed case.
         #[arg(long, default_value = "../shared/bench/liggghts/in.bed")]
         in_bed: PathBuf,
-        /// Settling steps before timing (in.bed: 4000).
-        #[arg(long, default_value_t = 4000)]
-        settle: u64,
-        /// Timed steps (in.bed: 4000).
-        #[arg(long, default_value_t = 4000)]
-        timed: u64,
+        /// Settling steps before timing [default: in.bed's first `run` line when LIGGGHTS
+        /// runs, else 4000]; with LIGGGHTS it must match in.bed's.
+        #[arg(long)]
+        settle: Option<u64>,
+        /// Timed steps [default: in.bed's second `run` line when LIGGGHTS runs, else
+        /// 4000]; with LIGGGHTS it must match in.bed's.
+        #[arg(long)]
+        timed: Option<u64>,
         /// The scene: `bed` (in.bed, also run in LIGGGHTS) or `blade` (the bed with a
         /// meshed flat blade in its middle; mixdem only).
         #[arg(long, value_enum, default_value_t = SceneArg::Bed)]
@@ -251,6 +253,10 @@ enum BenchCommand {
         /// minutes with LIGGGHTS).
         #[arg(long, default_value_t = 1)]
         rounds: usize,
+        /// Keep LIGGGHTS's scratch folders (in the temp dir, with bed.log); they are
+        /// removed otherwise.
+        #[arg(long)]
+        keep_temp: bool,
     },
     /// Sweep the accuracy knobs (dt, skin) over the reference cases on both backends and
     /// write accuracy.csv and accuracy.png.
@@ -376,8 +382,14 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     scene,
                     no_liggghts,
                     rounds,
+                    keep_temp,
                 },
         } => {
+            // in.bed's run lines, where LIGGGHTS will time it
+            let bed_runs = (!no_liggghts && matches!(scene, SceneArg::Bed))
+                .then(|| std::fs::read_to_string(&in_bed).ok())
+                .flatten()
+                .and_then(|t| mixdem::bench::in_bed::run_steps(&t));
             let plan = mixdem::bench::SpeedPlan {
                 scene: match scene {
                     SceneArg::Bed => mixdem::bench::Scene::Bed,
@@ -389,12 +401,19 @@ fn real_main() -> anyhow::Result<ExitCode> {
                     |b| b.into_iter().map(BackendKind::from).collect(),
                 ),
                 threads: threads.unwrap_or_else(|| vec![1, 2]),
-                settle_steps: settle,
-                timed_steps: timed,
+                settle_steps: settle.or(bed_runs.map(|r| r.0)).unwrap_or(4000),
+                timed_steps: timed.or(bed_runs.map(|r| r.1)).unwrap_or(4000),
                 rounds,
+                keep_dirs: keep_temp,
             };
-            let rows = mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}"))
-                .map_err(anyhow::Error::msg)?;
+            let rows = match mixdem::bench::measure_speed(&plan, |l| eprintln!("{l}")) {
+                Ok(rows) => rows,
+                Err(e) if e.is_bad_input() => {
+                    eprintln!("error: {e}");
+                    return Ok(ExitCode::from(2));
+                }
+                Err(e) => return Err(e.into()),
+            };
             for r in &rows {
                 let bytes = |b: Option<f64>| b.map_or("n/a".to_string(), |b| format!("{b:.0}"));
                 println!(

@@ -226,3 +226,121 @@ fn compare_against_bad_input_exits_2_naming_the_file() {
     );
     assert!(!out.join("compare.json").exists());
 }
+
+/// A `liggghts` on PATH that prints the two loop lines of a run of `in.bed`.
+fn fake_liggghts(dir: &Path) -> String {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let exe = bin.join("liggghts");
+    std::fs::write(
+        &exe,
+        "#!/bin/sh\necho 'Loop time of 1.0 on 1 procs for 1 steps with 14079 atoms'\n\
+         echo 'Loop time of 2.0 on 1 procs for 2 steps with 14079 atoms'\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    )
+}
+
+fn bench(dir: &Path, path: &str, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mixdem"))
+        .args(["bench", "speed", "--backend", "kernel", "--threads", "1"])
+        .args(args)
+        .env("PATH", path)
+        .env("TMPDIR", dir.join("tmp"))
+        .output()
+        .expect("mixdem runs")
+}
+
+fn scratch_left(dir: &Path) -> usize {
+    std::fs::read_dir(dir.join("tmp"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref().is_ok_and(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .starts_with("mixdem_liggghts_bed")
+            })
+        })
+        .count()
+}
+
+/// `bench speed` times LIGGGHTS only on the bed mixdem times, refuses no rounds, and
+/// leaves no scratch folder behind unless asked to.
+#[test]
+fn bench_speed_compares_one_scene_and_cleans_up() {
+    let dir = tmp_dir("bench");
+    std::fs::create_dir_all(dir.join("tmp")).unwrap();
+    let path = fake_liggghts(&dir);
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let bed = mixdem::bench::in_bed::IN_BED.replace("run 4000\nrun 4000", "run 1\nrun 2");
+    let other = dir.join("other.bed");
+    std::fs::write(&other, bed.replace("2.16e6", "5e7")).unwrap();
+    let o = bench(
+        &dir,
+        &path,
+        &["--in-bed", other.to_str().unwrap(), "--out", out],
+    );
+    refused(
+        &o,
+        &[
+            "other.bed",
+            "is not the bed mixdem times",
+            "youngsModulus [50000000.0]",
+        ],
+    );
+    let o = bench(
+        &dir,
+        &path,
+        &["--rounds", "0", "--no-liggghts", "--out", out],
+    );
+    refused(&o, &["--rounds 0"]);
+    // the same bed, its run lines setting mixdem's steps: runs, and removes its folder
+    let same = dir.join("in.bed");
+    std::fs::write(&same, &bed).unwrap();
+    let o = bench(
+        &dir,
+        &path,
+        &["--in-bed", same.to_str().unwrap(), "--out", out],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("backend=liggghts") && text.contains("backend=kernel"),
+        "{text}"
+    );
+    assert_eq!(scratch_left(&dir), 0);
+    // other step counts than in.bed's would time another stage of the bed
+    let o = bench(
+        &dir,
+        &path,
+        &[
+            "--in-bed",
+            same.to_str().unwrap(),
+            "--timed",
+            "5",
+            "--out",
+            out,
+        ],
+    );
+    refused(&o, &["run lines [1, 2], but mixdem settles 1 and times 5"]);
+    let o = bench(
+        &dir,
+        &path,
+        &[
+            "--in-bed",
+            same.to_str().unwrap(),
+            "--keep-temp",
+            "--out",
+            out,
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(scratch_left(&dir), 1);
+}

@@ -70,7 +70,7 @@ pub struct LiggghtsBed {
     /// Peak RSS of the LIGGGHTS process (bytes), sampled from `/proc/<pid>/status` every
     /// 50 ms while it ran; None if never read.
     pub peak_rss_bytes: Option<u64>,
-    /// The folder it ran in (kept, with `bed.log`).
+    /// The folder it ran in, with `bed.log`: removed after the run unless kept.
     pub dir: PathBuf,
 }
 
@@ -86,27 +86,54 @@ pub fn liggghts_on_path() -> Option<PathBuf> {
 /// T/(4000 · 14079) · 1e6 from the SECOND `Loop time of T on 1 procs for 4000 steps with
 /// 14079 atoms` line. None if `liggghts` is not on PATH.
 pub fn run_liggghts_bed(in_bed: &Path) -> Option<Result<f64, String>> {
-    run_liggghts_bed_detailed(in_bed).map(|r| r.map(|b| b.us_per_particle_step))
+    run_liggghts_bed_detailed(in_bed, false).map(|r| r.map(|b| b.us_per_particle_step))
 }
 
 /// As [`run_liggghts_bed`], with the loop line, the peak RSS and the run folder: a fresh
 /// folder under the temp dir holding a copy of `in_bed`, where
 /// `stdbuf -oL liggghts -in in.bed > bed.log` runs (`stdbuf -oL` keeps the real error line
-/// when LIGGGHTS aborts through MPI).
-pub fn run_liggghts_bed_detailed(in_bed: &Path) -> Option<Result<LiggghtsBed, String>> {
+/// when LIGGGHTS aborts through MPI). The folder is removed when the run ends, failed or
+/// not, unless `keep`.
+pub fn run_liggghts_bed_detailed(in_bed: &Path, keep: bool) -> Option<Result<LiggghtsBed, String>> {
     liggghts_on_path()?;
-    Some(liggghts_bed(in_bed))
+    Some(liggghts_bed(in_bed, keep))
 }
 
-fn liggghts_bed(in_bed: &Path) -> Result<LiggghtsBed, String> {
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "mixdem_liggghts_bed_{}_{stamp}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {dir:?}: {e}"))?;
+/// A scratch folder, removed when dropped unless kept.
+pub(crate) struct Scratch {
+    /// The folder.
+    pub(crate) dir: PathBuf,
+    keep: bool,
+}
+
+impl Scratch {
+    /// A fresh folder `PREFIX_<pid>_<ns>` under the temp dir.
+    pub(crate) fn new(prefix: &str, keep: bool) -> Result<Scratch, String> {
+        let stamp = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let dir = std::env::temp_dir().join(format!("{prefix}_{}_{stamp}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {dir:?}: {e}"))?;
+        Ok(Scratch { dir, keep })
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !self.keep {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+fn liggghts_bed(in_bed: &Path, keep: bool) -> Result<LiggghtsBed, String> {
+    let scratch = Scratch::new("mixdem_liggghts_bed", keep)?;
+    let dir = scratch.dir.clone();
+    let gone = if keep {
+        ""
+    } else {
+        " (the folder is removed; --keep-temp keeps it)"
+    };
     std::fs::copy(in_bed, dir.join("in.bed"))
         .map_err(|e| format!("cannot copy {in_bed:?} into {dir:?}: {e}; check the path"))?;
     let log_path = dir.join("bed.log");
@@ -144,12 +171,12 @@ fn liggghts_bed(in_bed: &Path) -> Result<LiggghtsBed, String> {
         .join("\n");
     if !status.success() {
         return Err(format!(
-            "liggghts exited with {status} in {dir:?}; end of bed.log:\n{tail}"
+            "liggghts exited with {status} in {dir:?}{gone}; end of bed.log:\n{tail}"
         ));
     }
     let loops = parse_loop_times(&text);
     let timed = *loops.get(1).ok_or_else(|| {
-        format!("bed.log in {dir:?} has {} `Loop time of` lines, the timed run is the second; end of log:\n{tail}", loops.len())
+        format!("bed.log in {dir:?}{gone} has {} `Loop time of` lines, the timed run is the second; end of log:\n{tail}", loops.len())
     })?;
     Ok(LiggghtsBed {
         timed,

@@ -3,6 +3,7 @@
 //! How to run them and how the figures are measured is in `compare/liggghts/README.md`.
 
 pub mod alloc;
+pub mod in_bed;
 mod liggghts_bed;
 pub mod speed;
 

@@ -18,6 +18,7 @@ pub use super::liggghts_bed::{
     run_liggghts_bed_detailed,
 };
 
+use super::in_bed::SpeedError;
 use crate::math::Vec3;
 use crate::model::*;
 use crate::run::driver::make_backend;
@@ -29,6 +30,8 @@ pub const BED_DT_S: f64 = 5e-5;
 pub const BED_GRAINS: usize = 14_079;
 /// Lattice spacing of `in.bed` (`lattice sc 0.0101`, m).
 pub const BED_SPACING_M: f64 = 0.0101;
+/// The block `in.bed` fills with grains (`region fill block`, m): x, y, z ranges.
+pub const BED_FILL_M: [f64; 6] = [0.006, 0.194, 0.006, 0.194, 0.006, 0.394];
 
 /// `in.bed` in mixdem terms: grains d = 10 mm at the simple-cubic lattice points
 /// `i · 0.0101 m` inside the block 0.006..0.194 × 0.006..0.194 × 0.006..0.394 (LIGGGHTS
@@ -46,9 +49,10 @@ pub fn bed_model() -> Model {
             .filter(move |x| (lo..=hi).contains(x))
     };
     let mut grains = GrainSet::default();
-    for z in points(0.006, 0.394) {
-        for y in points(0.006, 0.194) {
-            for x in points(0.006, 0.194) {
+    let f = BED_FILL_M;
+    for z in points(f[4], f[5]) {
+        for y in points(f[2], f[3]) {
+            for x in points(f[0], f[1]) {
                 grains.push(0.005, 0, 0, Vec3::new(x, y, z), Vec3::ZERO);
             }
         }
@@ -423,8 +427,10 @@ pub struct SpeedPlan {
     /// Rounds: every run of the plan this many times, interleaved (one round after the
     /// other), each row the median of its rounds. This machine is shared: its neighbours'
     /// load comes and goes over tens of seconds, so one run may be 30% off; medians of
-    /// interleaved rounds keep the ratios fair.
+    /// interleaved rounds keep the ratios fair. At least 1.
     pub rounds: usize,
+    /// Keep LIGGGHTS's scratch folders (with `bed.log`) instead of removing them.
+    pub keep_dirs: bool,
 }
 
 impl Default for SpeedPlan {
@@ -439,6 +445,7 @@ impl Default for SpeedPlan {
             settle_steps: 4000,
             timed_steps: 4000,
             rounds: 1,
+            keep_dirs: false,
         }
     }
 }
@@ -446,12 +453,18 @@ impl Default for SpeedPlan {
 /// Run `plan`: each round LIGGGHTS first, then each backend at each thread count, for
 /// `plan.rounds` rounds; return the `speed.csv` rows (each the median of its rounds, the
 /// ratio that of the medians against LIGGGHTS's). `log` gets one line per run and a note
-/// for each row left out. Errs only when LIGGGHTS ran and failed.
-pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<SpeedRow>, String> {
+/// for each row left out. Errs before running on a plan out of range (no rounds or no
+/// timed steps) or an `in.bed` LIGGGHTS would run that is not the built-in bed
+/// ([`in_bed::differences`](super::in_bed::differences)), and when LIGGGHTS ran and failed.
+pub fn measure_speed(
+    plan: &SpeedPlan,
+    mut log: impl FnMut(&str),
+) -> Result<Vec<SpeedRow>, SpeedError> {
+    check_plan(plan)?;
     let mut lig_runs: Vec<LiggghtsBed> = Vec::new();
     let mut runs: Vec<Vec<BenchRun>> = Vec::new();
     let (settle, timed) = (plan.settle_steps, plan.timed_steps);
-    for round in 1..=plan.rounds.max(1) {
+    for round in 1..=plan.rounds {
         if let Some(b) = liggghts_round(plan, round == 1, &mut log)? {
             log(&format!(
                 "round {round}: liggghts: {:?} -> {:.4} us/particle-step, peak {:?} B",
@@ -496,12 +509,42 @@ pub fn measure_speed(plan: &SpeedPlan, mut log: impl FnMut(&str)) -> Result<Vec<
     Ok(rows)
 }
 
+/// The `in.bed` LIGGGHTS will run on, if it runs.
+fn liggghts_in_bed(plan: &SpeedPlan) -> Option<&Path> {
+    let p = plan.in_bed.as_deref()?;
+    (plan.scene == Scene::Bed && p.is_file() && liggghts_on_path().is_some()).then_some(p)
+}
+
+/// The plan in range, and the `in.bed` LIGGGHTS runs the scene mixdem times.
+pub fn check_plan(plan: &SpeedPlan) -> Result<(), SpeedError> {
+    if plan.rounds == 0 {
+        return Err(SpeedError::Plan("--rounds 0: give at least 1 round".into()));
+    }
+    if plan.timed_steps == 0 {
+        return Err(SpeedError::Plan("--timed 0: time at least 1 step".into()));
+    }
+    if let Some(p) = liggghts_in_bed(plan) {
+        let text = std::fs::read_to_string(p).map_err(|source| SpeedError::Read {
+            path: p.to_path_buf(),
+            source,
+        })?;
+        let d = super::in_bed::differences(&text, plan.settle_steps, plan.timed_steps);
+        if !d.is_empty() {
+            return Err(SpeedError::BedDiffers {
+                path: p.to_path_buf(),
+                differences: d.join("; "),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// One LIGGGHTS run of the plan, if it has one (notes why not in the first round).
 fn liggghts_round(
     plan: &SpeedPlan,
     first: bool,
     log: &mut impl FnMut(&str),
-) -> Result<Option<LiggghtsBed>, String> {
+) -> Result<Option<LiggghtsBed>, SpeedError> {
     let mut note = |m: &str| {
         if first {
             log(m)
@@ -514,14 +557,14 @@ fn liggghts_round(
             note(&format!("note: {p:?} not found; no LIGGGHTS row"));
             Ok(None)
         }
-        Some(p) => match run_liggghts_bed_detailed(p) {
+        Some(p) => match run_liggghts_bed_detailed(p, plan.keep_dirs) {
             None => {
                 note(
                     "note: liggghts is not on PATH (apt-get install -y liggghts); no LIGGGHTS row",
                 );
                 Ok(None)
             }
-            Some(r) => r.map(Some).map_err(|e| format!("LIGGGHTS bed failed: {e}")),
+            Some(r) => r.map(Some).map_err(SpeedError::Liggghts),
         },
     }
 }

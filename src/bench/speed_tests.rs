@@ -1,6 +1,7 @@
 //! Tests of the bed benchmark, and the ignored measurement that writes `speed.csv`:
 //! `cargo test --release --lib bench::speed::tests::measure_bed_speed -- --ignored --nocapture`
-//! (environment: `MIXDEM_BENCH_SETTLE`/`MIXDEM_BENCH_TIMED` steps, default 200/400, on both
+//! (environment: `MIXDEM_BENCH_SETTLE`/`MIXDEM_BENCH_TIMED` steps, default in.bed's run
+//! lines (200/400 without it: with LIGGGHTS, mixdem times only in.bed's counts), on both
 //! backends; `MIXDEM_BENCH_THREADS`, default `1,2` (empty skips mixdem's rows);
 //! `MIXDEM_BENCH_LIGGGHTS=0` skips LIGGGHTS;
 //! `MIXDEM_IN_BED`, default `../shared/bench/liggghts/in.bed`; `MIXDEM_BENCH_CSV`, default
@@ -164,6 +165,11 @@ fn measure_bed_speed() {
         || root.join("../shared/bench/liggghts/in.bed"),
         PathBuf::from,
     );
+    // LIGGGHTS times in.bed's steps, so mixdem does too
+    let bed_runs = std::fs::read_to_string(&in_bed)
+        .ok()
+        .and_then(|t| crate::bench::in_bed::run_steps(&t))
+        .unwrap_or((200, 400));
     let plan = SpeedPlan {
         scene: Scene::Bed,
         in_bed: (std::env::var("MIXDEM_BENCH_LIGGGHTS").as_deref() != Ok("0")).then_some(in_bed),
@@ -172,9 +178,10 @@ fn measure_bed_speed() {
             .split(',')
             .filter_map(|t| t.trim().parse().ok())
             .collect(),
-        settle_steps: env_u64("MIXDEM_BENCH_SETTLE", 200),
-        timed_steps: env_u64("MIXDEM_BENCH_TIMED", 400),
+        settle_steps: env_u64("MIXDEM_BENCH_SETTLE", bed_runs.0),
+        timed_steps: env_u64("MIXDEM_BENCH_TIMED", bed_runs.1),
         rounds: env_u64("MIXDEM_BENCH_ROUNDS", 1) as usize,
+        keep_dirs: false,
     };
     let csv = std::env::var_os("MIXDEM_BENCH_CSV")
         .map_or_else(|| root.join("target/bench/speed.csv"), PathBuf::from);

@@ -70,3 +70,54 @@ pub fn steps_for(total_s: f64, dt_s: f64) -> Result<u64, CompareError> {
     }
     Ok(steps.max(0.0) as u64)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::{CompareRow, Tolerances, finish};
+
+    #[test]
+    fn durations_and_step_counts_out_of_range_are_refused() {
+        for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(check_duration(Some(d)).is_err(), "{d}");
+        }
+        assert!(check_duration(Some(0.1)).is_ok() && check_duration(None).is_ok());
+        assert_eq!(steps_for(1e-3, 1e-5).unwrap(), 100);
+        assert!(steps_for(1e6, 1e-5).is_err());
+        assert!(steps_for(f64::INFINITY, 1e-5).is_err());
+    }
+
+    /// A statistic neither run can measure is not a failure and prints no NaN; one that
+    /// only one run measures fails and says which.
+    #[test]
+    fn unmeasured_statistics_print_defined_figures() {
+        let row = |p: [f64; 2]| CompareRow {
+            packing: p,
+            ..CompareRow::default()
+        };
+        let names = ["a".to_string(), "b".to_string()];
+        let r = finish(
+            names.clone(),
+            Tolerances::default(),
+            0.0,
+            vec![row([f64::NAN; 2])],
+        );
+        let v = r.verdict();
+        assert!(
+            r.pass && !v.contains("NaN") && v.contains("packing fraction: n/a"),
+            "{v}"
+        );
+        let r = finish(
+            names,
+            Tolerances::default(),
+            0.0,
+            vec![row([0.6, f64::NAN])],
+        );
+        let v = r.verdict();
+        assert!(!r.pass && !v.contains("NaN") && !v.contains("inf"), "{v}");
+        assert!(
+            v.contains("measured in one run only (a: 0.6000, b: not measurable"),
+            "{v}"
+        );
+    }
+}

@@ -202,6 +202,10 @@ mod tests {
         let e = parse_dump(&SAMPLE.replace("\n2\n", "\n3\n"), p).unwrap_err();
         assert!(e.to_string().contains("after 2 of the 3"), "{e}");
         assert!(parse_dump("", p).is_err());
+        // a count the file cannot hold is refused before it is allocated
+        let e = parse_dump(&SAMPLE.replace("\n2\n", "\n99999999999\n"), p).unwrap_err();
+        assert!(matches!(e, ExportError::Dump { line: 4, .. }), "{e}");
+        assert!(e.to_string().contains("declares 99999999999 atoms"), "{e}");
         assert!(
             parse_dump(&SAMPLE.replace("7 1", "3 1"), p)
                 .unwrap_err()

@@ -60,17 +60,18 @@ pub(crate) fn parse_dump(text: &str, path: &Path) -> Result<DumpFrame, ExportErr
             );
         } else if item == "NUMBER OF ATOMS" {
             let (n, v) = next("the atom count")?;
-            count = Some(
+            count = Some((
                 v.parse::<usize>()
                     .map_err(|_| bad(n, format!("atom count {v:?} is not an integer")))?,
-            );
+                n,
+            ));
         } else if item.starts_with("BOX BOUNDS") {
             for _ in 0..3 {
                 next("the three box bound lines")?;
             }
         } else if let Some(cols) = item.strip_prefix("ATOMS") {
             let step = step.ok_or_else(|| bad(n, "no ITEM: TIMESTEP before ITEM: ATOMS".into()))?;
-            let count = count
+            let (count, count_line) = count
                 .ok_or_else(|| bad(n, "no ITEM: NUMBER OF ATOMS before ITEM: ATOMS".into()))?;
             let names: Vec<&str> = cols.split_whitespace().collect();
             let col = |want: &'static str, alt: &str| -> Result<usize, ExportError> {
@@ -92,6 +93,19 @@ pub(crate) fn parse_dump(text: &str, path: &Path) -> Result<DumpFrame, ExportErr
                 col("vy", "vy")?,
                 col("vz", "vz")?,
             ];
+            // each row holds at least one character and one separator per column: a
+            // count the file cannot hold is refused before anything is allocated for it
+            let most = text.len() / (2 * names.len().max(1));
+            if count > most {
+                return Err(bad(
+                    count_line,
+                    format!(
+                        "ITEM: NUMBER OF ATOMS declares {count} atoms, but the file ({} bytes) can hold                          at most {most} rows of {} columns",
+                        text.len(),
+                        names.len()
+                    ),
+                ));
+            }
             let mut rows: Vec<(u64, f64, [f64; 3], [f64; 3])> = Vec::with_capacity(count);
             for k in 0..count {
                 let (n, l) = next("the last atom row")
@@ -188,6 +202,10 @@ mod tests {
         let e = parse_dump(&SAMPLE.replace("\n2\n", "\n3\n"), p).unwrap_err();
         assert!(e.to_string().contains("after 2 of the 3"), "{e}");
         assert!(parse_dump("", p).is_err());
+        // a count the file cannot hold is refused before it is allocated
+        let e = parse_dump(&SAMPLE.replace("\n2\n", "\n99999999999\n"), p).unwrap_err();
+        assert!(matches!(e, ExportError::Dump { line: 4, .. }), "{e}");
+        assert!(e.to_string().contains("declares 99999999999 atoms"), "{e}");
         assert!(
             parse_dump(&SAMPLE.replace("7 1", "3 1"), p)
                 .unwrap_err()

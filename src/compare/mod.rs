@@ -197,7 +197,7 @@ pub fn compare_backends(
     duration_s: Option<f64>,
     tol: Tolerances,
     threads: Option<usize>,
-) -> Result<CompareReport, timestep::UnstableTimeStep> {
+) -> Result<CompareReport, timestep::TimeStepError> {
     let laws = crate::contact::PairTable::new(model);
     let dt = timestep::choose(model, &laws, false)?.dt_s;
     let kinds = [BackendKind::Rapier, BackendKind::Kernel];
@@ -300,7 +300,7 @@ pub fn compare_external(
     backend: BackendKind,
     threads: Option<usize>,
     frames: &[external::Frame],
-) -> Result<CompareReport, timestep::UnstableTimeStep> {
+) -> Result<CompareReport, timestep::TimeStepError> {
     let laws = crate::contact::PairTable::new(model);
     let dt = timestep::choose(model, &laws, false)?.dt_s;
     let mut sim = Simulation::new(model, make_backend(backend, model, threads), dt);

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::checkpoint::{self, Checkpoint, CheckpointError};
 use super::guard::{self, Instability};
 use super::observe::Observers;
-use super::timestep::{self, TimeStep, UnstableTimeStep};
+use super::timestep::{self, TimeStep, TimeStepError};
 use super::{Needs, Simulation};
 use crate::backend::Backend;
 use crate::backend::engine::EngineOptions;
@@ -71,9 +71,9 @@ pub struct RunOptions {
 /// Why a run could not be done.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
-    /// The fixed dt is above the stability limit.
+    /// The fixed dt is above the stability limit, or no dt can make the run.
     #[error(transparent)]
-    TimeStep(#[from] UnstableTimeStep),
+    TimeStep(#[from] TimeStepError),
     /// An output could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -168,6 +168,9 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     }
     let duration = opts.duration_s.unwrap_or(model.control.duration_s);
     let total = model.control.settle_s + duration;
+    if opts.steps.is_none() {
+        timestep::check_steps(model, &dt, total).map_err(TimeStepError::from)?;
+    }
     let steps = opts
         .steps
         .unwrap_or_else(|| (total / dt.dt_s).ceil() as u64);
@@ -307,7 +310,11 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             if let Some(bad) = guard::check(
                 &sim.state,
                 &sim.stats(),
-                (dt.dt_s, dt.limits.stability_s),
+                (
+                    dt.dt_s,
+                    dt.limits.stability_s,
+                    crate::dynamics::timestep::stiffness_field(model),
+                ),
                 max_overlap,
                 Some((&allowed, model.gravity)),
             ) {

@@ -77,10 +77,10 @@ impl EnergyWatch {
         by_ke.truncate(5);
         Some(Instability {
             cause: format!(
-                "the mechanical energy grew by {grown:e} J ({:.0}% of its scale {:e} J, limit \
+                "the mechanical energy grew by {grown:e} J ({}% of its scale {:e} J, limit \
                  {:.0}%) beyond the work the walls did on the grains; the fastest grains are \
                  {by_ke:?}; {hint}",
-                100.0 * grown / self.scale_j,
+                percent(grown / self.scale_j),
                 self.scale_j,
                 100.0 * MAX_ENERGY_GROWTH
             ),
@@ -91,17 +91,31 @@ impl EnergyWatch {
     }
 }
 
+/// `fraction` as a percentage for messages: one decimal up to 1e4 %, beyond that in
+/// e-notation (`2.5e240`), so an absurd value stays one short word.
+pub fn percent(fraction: f64) -> String {
+    let p = 100.0 * fraction;
+    if p.abs() < 1e4 || !p.is_finite() {
+        format!("{p:.1}")
+    } else {
+        format!("{p:.1e}")
+    }
+}
+
 /// Kinetic plus gravitational energy (J).
 fn energy(s: &GrainState, gravity: Vec3) -> f64 {
     s.ke_trans() + s.ke_rot() + s.pe_grav(gravity)
 }
 
 /// Check the state after a step against the overlap limit `max_overlap` (over d);
-/// `energy`: the run's watch and gravity, where nothing does work on the grains.
+/// `(dt, stability_s, stiffness)`: the time step, its stability limit and the scenario
+/// parameter that sets the contact stiffness (`young_pa`, `contact.normal.k`, ...: see
+/// `dynamics::timestep::stiffness_field`); `energy`: the run's watch and gravity, where
+/// nothing does work on the grains.
 pub fn check(
     s: &GrainState,
     stats: &StepStats,
-    (dt, stability_s): (f64, f64),
+    (dt, stability_s, stiffness): (f64, f64, &str),
     max_overlap: f64,
     energy: Option<(&EnergyWatch, Vec3)>,
 ) -> Option<Instability> {
@@ -126,7 +140,7 @@ pub fn check(
         let why = if dt <= SOFT_BELOW * stability_s {
             format!(
                 "dt = {dt:e} s is only {:.2}× the stability limit, so the contacts are too \
-                 soft for the speeds or loads of this scene: raise young_pa (DEM overlaps \
+                 soft for the speeds or loads of this scene: raise {stiffness} (DEM overlaps \
                  stay below about 1% of a diameter) or lower the speeds (run.expected_speed_m_s \
                  also sets dt)",
                 dt / stability_s
@@ -141,8 +155,8 @@ pub fn check(
         };
         return Some(Instability {
             cause: format!(
-                "overlap of {between} reached {:.1}% of a grain diameter (limit {:.0}%); {why}",
-                100.0 * stats.max_overlap_over_d,
+                "overlap of {between} reached {}% of a grain diameter (limit {:.0}%); {why}",
+                percent(stats.max_overlap_over_d),
                 100.0 * max_overlap
             ),
             step: s.step,
@@ -177,7 +191,7 @@ mod tests {
             check(
                 s,
                 &StepStats::default(),
-                (1e-5, 2e-5),
+                (1e-5, 2e-5, "young_pa"),
                 MAX_OVERLAP_OVER_D,
                 Some((&watch, g)),
             )
@@ -203,7 +217,7 @@ mod tests {
             check(
                 &s,
                 &StepStats::default(),
-                (1e-5, 2e-5),
+                (1e-5, 2e-5, "young_pa"),
                 MAX_OVERLAP_OVER_D,
                 None
             ),
@@ -227,14 +241,14 @@ mod tests {
             "the merge must not depend on the order"
         );
         assert_eq!(ab.deepest, Some([3, 9]), "equal overlaps: the smaller pair");
-        let bad = check(&s, &ab, (1e-5, 2e-5), MAX_OVERLAP_OVER_D, None)
+        let bad = check(&s, &ab, (1e-5, 2e-5, "young_pa"), MAX_OVERLAP_OVER_D, None)
             .expect("20% of d is past the limit");
         assert!(bad.cause.contains("grains 3 and 9"), "{}", bad.cause);
         assert_eq!(bad.grains, vec![3, 9]);
         let wall = check(
             &s,
             &part(0.3, [7, WALL]),
-            (1e-5, 2e-5),
+            (1e-5, 2e-5, "young_pa"),
             MAX_OVERLAP_OVER_D,
             None,
         )

@@ -186,7 +186,7 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
     let grains = grains::build(&cx, file, &materials, &names, &walls)?;
     let control = run_control::run_control(&cx, &file.run, gravity, &grains, &walls)?;
     let measures = measures::build(&cx, &file.measures, &species, &grains, &walls, gravity)?;
-    Ok(Model {
+    let model = Model {
         name,
         gravity,
         materials,
@@ -197,8 +197,26 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
         walls,
         control,
         measures,
-    })
+    };
+    time_step(&cx, &model)?;
+    Ok(model)
 }
+
+/// The run's time-step choice, as `mixdem run` makes it: refused here when it cannot make
+/// a run (a dt of 0, or more steps than a run can take), naming the parameter that sets
+/// it. A fixed dt above the stability limit is left to the run (`--allow-unstable`).
+fn time_step(cx: &Ctx, model: &Model) -> Result<()> {
+    use crate::run::timestep::{TimeStepError, choose};
+    match choose(model, &crate::contact::PairTable::new(model), true) {
+        Err(TimeStepError::Unusable(e)) => Err(cx.invalid(e.field, e.problem, e.fix)),
+        Ok(_) | Err(TimeStepError::Unstable(_)) => Ok(()),
+    }
+}
+
+/// The range of Young's moduli accepted (Pa): from soft gels (about 1e4 Pa) to past
+/// diamond (1.2e12 Pa). Outside it the time step comes out absurd (1e-300 Pa gives
+/// steps of 1e147 s and overlaps of 1e240 diameters).
+pub(crate) const YOUNG_RANGE_PA: (f64, f64) = (1e3, 1e13);
 
 fn materials(cx: &Ctx, specs: &[MaterialSpec]) -> Result<Vec<Material>> {
     if specs.is_empty() {
@@ -210,6 +228,20 @@ fn materials(cx: &Ctx, specs: &[MaterialSpec]) -> Result<Vec<Material>> {
     for (i, m) in specs.iter().enumerate() {
         let f = |name: &str| format!("materials[{i}].{name}");
         cx.positive(&f("young_pa"), m.young_pa, "Young's modulus")?;
+        let (lo, hi) = YOUNG_RANGE_PA;
+        if !(lo..=hi).contains(&m.young_pa) {
+            return Err(cx.invalid(
+                f("young_pa"),
+                format!(
+                    "= {} Pa is out of range: Young's moduli of grains lie in [{}, {}] Pa \
+                     (soft gels about 1e4 Pa, glass 6e10 Pa, diamond 1.2e12 Pa)",
+                    num(m.young_pa),
+                    num(lo),
+                    num(hi)
+                ),
+                "give the modulus in Pa, e.g. 1e7 (DEM often softens grains to 1e6–1e8 Pa)",
+            ));
+        }
         if !(0.0..0.5).contains(&m.poisson) {
             let fix = if m.poisson >= 0.5 {
                 "use a value below 0.5 (0.5 would be incompressible)"

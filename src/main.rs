@@ -509,7 +509,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 eprintln!("error: --steps 0: give at least one step");
                 return Ok(ExitCode::from(2));
             }
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+            let out_dir =
+                out.unwrap_or_else(|| PathBuf::from("out").join(scenario::slug(&model.name)));
             let opts = RunOptions {
                 out_dir: out_dir.clone(),
                 backend: backend.into(),
@@ -592,8 +593,9 @@ fn run_liggghts(
 
 /// Load and validate a scenario; on bad input print the error (exit code 2 follows).
 fn compare_dir(out: &Option<PathBuf>, model: &mixdem::model::Model) -> PathBuf {
-    out.clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)))
+    out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("{}-compare", scenario::slug(&model.name)))
+    })
 }
 
 fn load(path: &std::path::Path) -> Option<mixdem::model::Model> {

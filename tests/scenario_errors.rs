@@ -351,20 +351,18 @@ fn extreme_values_neither_panic_nor_hang() {
                 "material": "g" {more}}}"#
         )
     };
+    // grains of 1e-300 m need a time step of 1e-303 s: refused (such a run cannot end)
     let tiny = r#"{"mono": {"diameter_m": 1e-300}}"#;
     let cases: Vec<(String, Option<usize>)> = vec![
         (scenario_with(&box_fill(tiny, ""), ""), None),
-        (
-            scenario_with(&box_fill(tiny, r#", "count": 5"#), ""),
-            Some(5),
-        ),
+        (scenario_with(&box_fill(tiny, r#", "count": 5"#), ""), None),
         (
             scenario_with(&box_fill(tiny, r#", "count": 18446744073709551615"#), ""),
             None,
         ),
         (
             scenario_with(&box_fill(tiny, r#", "spacing_m": 1e300"#), ""),
-            Some(1),
+            None,
         ),
         (
             scenario_with(
@@ -410,7 +408,7 @@ fn extreme_values_neither_panic_nor_hang() {
                 ),
                 "",
             ),
-            Some(4),
+            None,
         ),
     ];
     for (k, (text, grains)) in cases.iter().enumerate() {

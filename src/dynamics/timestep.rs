@@ -48,8 +48,13 @@ pub const DEFAULT_SAFETY: f64 = 0.2;
 /// speed of sound in the grains (km/s).
 const SANE_SPEED_M_S: f64 = 1e3;
 
+/// Below this grain diameter (m) a Rayleigh limit is blamed on the grain size rather than
+/// on `young_pa`: DEM grains are at least micrometres (finer powders are not simulated
+/// grain by grain).
+const MIN_DIAMETER_M: f64 = 1e-6;
+
 /// The scenario parameter that sets a limit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Driver {
     /// No grain: nothing limits dt.
@@ -59,6 +64,8 @@ pub enum Driver {
     Rayleigh {
         /// Material id.
         material: u16,
+        /// Diameter of its smallest grain (m).
+        diameter_m: f64,
     },
     /// The Hertz contact time of the pair of materials `a`, `b` at the expected speed.
     HertzTime {
@@ -109,7 +116,18 @@ impl Driver {
                       stiffer contact needs a smaller time step";
         match *self {
             Driver::Nothing => ("run.dt_s".into(), "add grains".into()),
-            Driver::Rayleigh { material } => (young(material), soften.into()),
+            Driver::Rayleigh {
+                material,
+                diameter_m,
+            } if diameter_m < MIN_DIAMETER_M => (
+                "grains".into(),
+                format!(
+                    "use grain diameters of at least {MIN_DIAMETER_M:e} m: the smallest grain \
+                     of materials[{material}] is {diameter_m:.3e} m, and the time step shrinks \
+                     with the grain size"
+                ),
+            ),
+            Driver::Rayleigh { material, .. } => (young(material), soften.into()),
             Driver::HertzTime { a, b } => {
                 if model.control.expected_speed_m_s > SANE_SPEED_M_S {
                     (
@@ -172,7 +190,12 @@ impl Driver {
 
 /// The material of the pair with the larger rolling friction.
 fn stiffer_mu(model: &Model, a: u16, b: u16) -> u16 {
-    let mu = |m: u16| model.materials.get(m as usize).map_or(0.0, |m| m.mu_rolling);
+    let mu = |m: u16| {
+        model
+            .materials
+            .get(m as usize)
+            .map_or(0.0, |m| m.mu_rolling)
+    };
     if mu(a) >= mu(b) { a } else { b }
 }
 
@@ -261,7 +284,10 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
             &mut lim.rayleigh_s,
             &mut lim.rayleigh_by,
             dt_r,
-            Driver::Rayleigh { material },
+            Driver::Rayleigh {
+                material,
+                diameter_m: 2.0 * r,
+            },
         );
     }
     let wall_mats: Vec<u16> = model.walls.iter().map(|w| w.material).collect();
@@ -390,7 +416,14 @@ impl std::fmt::Display for Driver {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Driver::Nothing => write!(f, "no grain"),
-            Driver::Rayleigh { material } => write!(f, "the Rayleigh step of materials[{material}]"),
+            Driver::Rayleigh {
+                material,
+                diameter_m,
+            } => write!(
+                f,
+                "the Rayleigh step of materials[{material}] on its smallest grain, d = \
+                 {diameter_m:.3e} m"
+            ),
             Driver::HertzTime { .. } => {
                 write!(f, "the Hertz contact time at run.expected_speed_m_s")
             }

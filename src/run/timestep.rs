@@ -116,7 +116,11 @@ pub fn choose(
         dt_over_stability: ts.dt_s / lim.stability_s,
         ..ts
     };
-    check_steps(model, &ts, model.control.settle_s + model.control.duration_s)?;
+    check_steps(
+        model,
+        &ts,
+        model.control.settle_s + model.control.duration_s,
+    )?;
     Ok(ts)
 }
 

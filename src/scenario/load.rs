@@ -173,6 +173,8 @@ pub fn load_str(text: &str, origin: &Path) -> Result<Model, ScenarioError> {
 
 /// Decode a scenario's text into the file types without validating it further.
 pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioError> {
+    // a UTF-8 byte-order mark, as some editors write, is not part of the JSON
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| syntax_error(origin, text, &e))?;
     let Some(object) = value.as_object() else {
@@ -221,9 +223,144 @@ pub fn parse_str(text: &str, origin: &Path) -> Result<ScenarioFile, ScenarioErro
             } else {
                 field_path
             },
-            message: bare_message(inner),
+            message: with_shapes(&bare_message(inner)),
         }
     })
+}
+
+/// serde's `expected struct variant Type::Variant` (a variant written as a number or a
+/// string where an object is needed) replaced by the shape users write, taken from the
+/// JSON Schema: `expected an object: "mono": {"diameter_m": <number>}`.
+fn with_shapes(message: &str) -> String {
+    const STRUCT: &str = "expected struct ";
+    const MARK: &str = "expected struct variant ";
+    if let Some(at) = message.find(STRUCT)
+        && !message[at..].starts_with(MARK)
+    {
+        let rest = &message[at + STRUCT.len()..];
+        let end = rest
+            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len());
+        return match struct_shape(&rest[..end]) {
+            Some(shape) => format!(
+                "{}expected an object: {shape}{}",
+                &message[..at],
+                &rest[end..]
+            ),
+            None => message.to_string(),
+        };
+    }
+    let Some(at) = message.find(MARK) else {
+        return message.to_string();
+    };
+    let rest = &message[at + MARK.len()..];
+    let end = rest
+        .find(|c: char| !(c.is_alphanumeric() || c == ':' || c == '_'))
+        .unwrap_or(rest.len());
+    let Some((ty, variant)) = rest[..end].split_once("::") else {
+        return message.to_string();
+    };
+    match variant_shape(ty, &snake_case(variant)) {
+        Some(shape) => format!(
+            "{}expected an object: {shape}{}",
+            &message[..at],
+            &rest[end..]
+        ),
+        None => message.to_string(),
+    }
+}
+
+/// `MonoSize` → `mono_size` (serde's `rename_all = "snake_case"`).
+fn snake_case(name: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_uppercase() {
+            if i > 0 {
+                out.push('_');
+            }
+            out.extend(c.to_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `{"field": <type>, ...}` for the schema definition of the struct `ty`.
+fn struct_shape(ty: &str) -> Option<String> {
+    let schema = super::json_schema();
+    let defs = schema.get("definitions").or_else(|| schema.get("$defs"))?;
+    object_shape(defs, defs.get(ty)?)
+}
+
+/// `"variant": {"field": <type>, ...}` for the variant `variant` of the schema
+/// definition `ty`.
+fn variant_shape(ty: &str, variant: &str) -> Option<String> {
+    let schema = super::json_schema();
+    let defs = schema.get("definitions").or_else(|| schema.get("$defs"))?;
+    let options = defs.get(ty)?;
+    let list = options
+        .get("oneOf")
+        .or_else(|| options.get("anyOf"))?
+        .as_array()?;
+    let body = list.iter().find_map(|o| {
+        o.get("properties")?
+            .get(variant)
+            .and_then(|v| resolve(defs, v))
+    })?;
+    Some(format!("\"{variant}\": {}", object_shape(defs, &body)?))
+}
+
+/// `v`, or the definition its `$ref` points to.
+fn resolve(defs: &serde_json::Value, v: &serde_json::Value) -> Option<serde_json::Value> {
+    match v.get("$ref").and_then(|r| r.as_str()) {
+        Some(r) => defs.get(r.rsplit('/').next()?).cloned(),
+        None => Some(v.clone()),
+    }
+}
+
+/// `{"field": <type>, ...}` of an object schema: its required fields, or all when none
+/// is required.
+fn object_shape(defs: &serde_json::Value, body: &serde_json::Value) -> Option<String> {
+    let resolve = |v: &serde_json::Value| resolve(defs, v);
+    let props = body.get("properties").and_then(|p| p.as_object());
+    let required: Vec<&str> = body
+        .get("required")
+        .and_then(|r| r.as_array())
+        .map(|r| r.iter().filter_map(|v| v.as_str()).collect())
+        .unwrap_or_default();
+    let names: Vec<&str> = match props {
+        Some(p) if required.is_empty() => p.keys().map(String::as_str).collect(),
+        _ => required,
+    };
+    let fields: Vec<String> = names
+        .iter()
+        .map(|n| {
+            let kind = props
+                .and_then(|p| p.get(*n))
+                .and_then(&resolve)
+                .map_or("…".to_string(), |v| placeholder(&v));
+            format!("\"{n}\": {kind}")
+        })
+        .collect();
+    Some(format!("{{{}}}", fields.join(", ")))
+}
+
+/// A placeholder for a value of schema `v`: `<number>`, `[...]`, `"..."`, `{...}`.
+fn placeholder(v: &serde_json::Value) -> String {
+    let ty = match v.get("type") {
+        Some(serde_json::Value::String(t)) => t.as_str(),
+        Some(serde_json::Value::Array(ts)) => ts.first().and_then(|t| t.as_str()).unwrap_or(""),
+        _ => "",
+    };
+    match ty {
+        "number" => "<number>".into(),
+        "integer" => "<integer>".into(),
+        "boolean" => "<true or false>".into(),
+        "string" => "\"...\"".into(),
+        "array" => "[...]".into(),
+        _ => "{...}".into(),
+    }
 }
 
 fn syntax_error(origin: &Path, text: &str, e: &serde_json::Error) -> ScenarioError {

@@ -53,3 +53,40 @@ pub fn json_schema() -> serde_json::Value {
         .into_root_schema_for::<file::ScenarioFile>()
         .to_value()
 }
+
+/// Longest [`slug`] (bytes): well below the 255 of common file systems, with room for
+/// suffixes such as `-compare`.
+pub const SLUG_MAX: usize = 100;
+
+/// `name` as one safe path component, for the default output folders (`out/<slug>`): every
+/// character outside `[A-Za-z0-9._-]` becomes `_`, leading dots become `_` (no `.`, `..`
+/// or hidden folder), at most [`SLUG_MAX`] bytes, and `scenario` when nothing is left. So
+/// a name such as `..`, `../x` or `/abs/path` stays inside `out/`.
+///
+/// ```
+/// use mixdem::scenario::slug;
+/// assert_eq!(slug("mixer 1"), "mixer_1");
+/// assert_eq!(slug("../x"), "__x");
+/// assert_eq!(slug("/abs/path"), "_abs_path");
+/// assert_eq!(slug(".."), "__");
+/// assert_eq!(slug(""), "scenario");
+/// ```
+pub fn slug(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(SLUG_MAX)
+        .collect();
+    let dots = out.len() - out.trim_start_matches('.').len();
+    out.replace_range(..dots, &"_".repeat(dots));
+    if out.is_empty() {
+        out.push_str("scenario");
+    }
+    out
+}

@@ -350,10 +350,25 @@ fn mesh_file(cx: &Ctx, field: &str, file: &str) -> Result<(TriMeshData, String)>
     }
     let folder = cx.path.parent().unwrap_or(std::path::Path::new(""));
     let resolved = folder.join(file);
-    let data = load_mesh(&resolved).map_err(|source| ScenarioError::Mesh {
-        path: cx.path.to_path_buf(),
-        field_path: file_field.clone(),
-        source,
+    let data = load_mesh(&resolved).map_err(|source| match source {
+        crate::geometry::mesh_io::MeshError::NotFound { path } => cx.invalid(
+            file_field.clone(),
+            format!(
+                "mesh file {path:?} not found: \"{file}\" was looked for from the scenario \
+                 file's folder ({:?}), where relative mesh paths start",
+                if folder.as_os_str().is_empty() {
+                    std::path::Path::new(".")
+                } else {
+                    folder
+                }
+            ),
+            "give the mesh path relative to the scenario file (or an absolute path)",
+        ),
+        source => ScenarioError::Mesh {
+            path: cx.path.to_path_buf(),
+            field_path: file_field.clone(),
+            source,
+        },
     })?;
     if data.triangles.is_empty() {
         return Err(cx.invalid(

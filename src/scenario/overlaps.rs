@@ -1,6 +1,9 @@
 //! Start-up overlap checks of all grains: between grains (any sources) and against plane and
 //! cylinder walls, reported with the field path of the grains' source.
 
+use crate::geometry::mesh::TriMeshData;
+use crate::geometry::triangle::closest_point;
+use crate::math::Vec3;
 use crate::model::{GrainSet, Wall, WallShape};
 
 use super::ScenarioError;
@@ -75,8 +78,9 @@ pub(crate) fn check_grains(cx: &Ctx, set: &GrainSet, origins: &[Origin]) -> Resu
     Ok(())
 }
 
-/// Grains must not start overlapping (or behind) plane and cylinder walls. Mesh walls are
-/// not checked.
+/// Grains must not start overlapping (or behind) plane and cylinder walls (nor under a
+/// cylinder's bottom); explicit grains must not start overlapping a mesh wall (fills keep
+/// clear of meshes or are lattices through them, which the run resolves).
 pub(crate) fn check_walls(
     cx: &Ctx,
     set: &GrainSet,
@@ -124,9 +128,25 @@ pub(crate) fn check_walls(
                             num(t),
                             num(r)
                         ))
+                    } else if *bottom && t < 0.0 && rho < *radius_m {
+                        // under the bottom, as a grain behind a plane: outside the vessel
+                        Some(format!(
+                            "its centre is {} m below the bottom (the grains belong above it)",
+                            num(-t)
+                        ))
                     } else {
                         None
                     }
+                }
+                WallShape::Mesh { mesh, .. } if origins[g].explicit => {
+                    mesh_overlap(mesh, p, r - slack).map(|(t, d)| {
+                        format!(
+                            "its centre is {} m from triangle {t} of the mesh, less than its \
+                             radius {} m",
+                            num(d),
+                            num(r)
+                        )
+                    })
                 }
                 WallShape::Mesh { .. } => None,
             };
@@ -147,4 +167,18 @@ pub(crate) fn check_walls(
         }
     }
     Ok(())
+}
+
+/// The first triangle of `mesh` closer than `r` to `p`, with the distance (m).
+fn mesh_overlap(mesh: &TriMeshData, p: Vec3, r: f64) -> Option<(usize, f64)> {
+    mesh.triangles.iter().enumerate().find_map(|(k, t)| {
+        let [a, b, c] = t.map(|i| mesh.vertices.get(i as usize).copied());
+        let (a, b, c) = (a?, b?, c?);
+        let (lo, hi) = (a.min(b).min(c) - r, a.max(b).max(c) + r);
+        if !(p.cmpge(lo).all() && p.cmple(hi).all()) {
+            return None;
+        }
+        let d = closest_point(p, a, b, c).0.distance(p);
+        (d < r).then_some((k, d))
+    })
 }

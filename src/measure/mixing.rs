@@ -7,6 +7,12 @@
 //! cells' tracer fractions x_c. Cells with fewer than `min_count` grains are left out (a
 //! near-empty cell's fraction is noise). M depends on the cell size: report it with M.
 //! The relative standard deviation RSD = σ / p is given beside it.
+//!
+//! With fewer than two cells used the index is undefined, not computed: one cell's fraction
+//! is p itself, so σ² = 0 and M = n/(n − 1) (2 for two grains, 1.0101 for 100) says
+//! nothing about mixing; nor with one grain per cell (σr² = σ0², M = 0/0). [`lacey`] then
+//! gives None, and `mixing.csv` leaves the row's
+//! values empty (and `cells` 0).
 
 use std::collections::BTreeMap;
 
@@ -29,7 +35,8 @@ pub struct Lacey {
 
 /// Lacey's index of grains at `points`, `tracer[i]` marking the tracer grains, in cubic
 /// cells of side `cell_m` (m) from the origin, counting cells with at least `min_count`
-/// grains. None when no cell is used or the tracer is absent or everything.
+/// grains. None when fewer than two cells are used (see the module docs) or the tracer is
+/// absent or everything.
 pub fn lacey(points: &[Vec3], tracer: &[bool], cell_m: f64, min_count: usize) -> Option<Lacey> {
     // ordered cells: the sums below then do not depend on a hash seed (reproducible bits)
     let mut cells: BTreeMap<[i64; 3], (usize, usize)> = BTreeMap::new();
@@ -44,7 +51,8 @@ pub fn lacey(points: &[Vec3], tracer: &[bool], cell_m: f64, min_count: usize) ->
         .filter(|&(n, _)| n >= min_count.max(1))
         .collect();
     let (total, tracers) = used.iter().fold((0, 0), |(a, b), &(n, t)| (a + n, b + t));
-    if used.is_empty() || tracers == 0 || tracers == total {
+    // one grain per cell on average: σr² = σ0² and M is 0/0
+    if used.len() < 2 || total <= used.len() || tracers == 0 || tracers == total {
         return None;
     }
     let p = tracers as f64 / total as f64;
@@ -109,5 +117,30 @@ mod tests {
         }
         // nothing to measure without both kinds
         assert!(lacey(&pts, &vec![false; pts.len()], 0.015, 20).is_none());
+    }
+
+    #[test]
+    fn one_cell_leaves_the_index_undefined() {
+        let pts = lattice();
+        let mut rng = Rng::new(5);
+        let random: Vec<bool> = pts.iter().map(|_| rng.range(0.0, 1.0) < 0.5).collect();
+        // one cell holds every grain: σ² = 0 would give M = n/(n − 1)
+        assert_eq!(lacey(&pts, &random, 1.0, 20), None);
+        // two grains, one cell: M would be 2
+        let two = [
+            Vec3::new(0.001, 0.001, 0.001),
+            Vec3::new(0.002, 0.001, 0.001),
+        ];
+        assert_eq!(lacey(&two, &[true, false], 0.01, 1), None);
+        // two cells of one grain each: σr² = σ0², undefined too
+        let apart = [
+            Vec3::new(0.001, 0.001, 0.001),
+            Vec3::new(0.011, 0.001, 0.001),
+        ];
+        assert_eq!(lacey(&apart, &[true, false], 0.01, 1), None);
+        // two cells of two grains, one of each kind: segregated, M = 0 exactly
+        let four = [apart[0], apart[0], apart[1], apart[1]];
+        let l = lacey(&four, &[true, true, false, false], 0.01, 1).expect("two cells");
+        assert_eq!((l.cells, l.lacey), (2, 0.0));
     }
 }

@@ -169,7 +169,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let duration = opts.duration_s.unwrap_or(model.control.duration_s);
     let total = model.control.settle_s + duration;
     if opts.steps.is_none() {
-        timestep::check_steps(model, &dt, total).map_err(TimeStepError::from)?;
+        timestep::check_steps(model, &dt, total, opts.duration_s).map_err(TimeStepError::from)?;
     }
     let steps = opts
         .steps

@@ -120,19 +120,42 @@ pub fn choose(
         model,
         &ts,
         model.control.settle_s + model.control.duration_s,
+        None,
     )?;
     Ok(ts)
 }
 
 /// Refuse `ts` for a run of `total_s` seconds of `model` if dt is not finite and positive
 /// or the run would take more than [`MAX_STEPS`] steps; the error names the parameter
-/// that sets dt.
-pub fn check_steps(model: &Model, ts: &TimeStep, total_s: f64) -> Result<(), UnusableTimeStep> {
+/// that sets dt, or `--duration` when `duration` (its value) replaced the scenario's.
+pub fn check_steps(
+    model: &Model,
+    ts: &TimeStep,
+    total_s: f64,
+    duration: Option<f64>,
+) -> Result<(), UnusableTimeStep> {
     let dt = ts.dt_s;
     let steps = total_s / dt;
     let usable = dt.is_finite() && dt > 0.0;
     if usable && steps <= MAX_STEPS {
         return Ok(());
+    }
+    if let Some(d) = duration
+        && usable
+    {
+        return Err(UnusableTimeStep {
+            field: format!("--duration {}", num(d)),
+            problem: format!(
+                "with dt = {} s the run takes {} steps, more than the {} a run can take",
+                num(dt),
+                num(steps),
+                num(MAX_STEPS)
+            ),
+            fix: format!(
+                "give a duration of at most {} s",
+                num(MAX_STEPS * dt - model.control.settle_s)
+            ),
+        });
     }
     let (field, fix, what) = if ts.how == "fixed" {
         (

@@ -66,7 +66,7 @@ pub const SLUG_MAX: usize = 100;
 /// ```
 /// use mixdem::scenario::slug;
 /// assert_eq!(slug("mixer 1"), "mixer_1");
-/// assert_eq!(slug("../x"), "__x");
+/// assert_eq!(slug("../x"), "___x");
 /// assert_eq!(slug("/abs/path"), "_abs_path");
 /// assert_eq!(slug(".."), "__");
 /// assert_eq!(slug(""), "scenario");

@@ -207,7 +207,11 @@ fn scenario_names_cannot_leave_the_output_folder() {
     assert!(work.join("out/___escape/run.json").is_file());
     assert!(!work.join("escape").exists() && !dir.join("escape").exists());
     let o = mixdem_in(&work, &["compare", "--duration", "1e-4", f]);
-    assert!(work.join("out/___escape-compare").is_dir(), "{}", stderr(&o));
+    assert!(
+        work.join("out/___escape-compare").is_dir(),
+        "{}",
+        stderr(&o)
+    );
     assert!(!dir.join("escape-compare").exists());
 }
 

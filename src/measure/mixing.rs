@@ -11,8 +11,7 @@
 //! With fewer than two cells used the index is undefined, not computed: one cell's fraction
 //! is p itself, so σ² = 0 and M = n/(n − 1) (2 for two grains, 1.0101 for 100) says
 //! nothing about mixing; nor with one grain per cell (σr² = σ0², M = 0/0). [`lacey`] then
-//! gives None, and `mixing.csv` leaves the row's
-//! values empty (and `cells` 0).
+//! gives None, and `mixing.csv` leaves the row's values empty (and `cells` 0).
 
 use std::collections::BTreeMap;
 

@@ -559,7 +559,8 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 eprintln!("error: --steps 0: give at least one step");
                 return Ok(ExitCode::from(2));
             }
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+            let out_dir =
+                out.unwrap_or_else(|| PathBuf::from("out").join(scenario::slug(&model.name)));
             // the folder's lock, held to the end of the run
             let _lock = match lifecycle::lock(&out_dir, true) {
                 Ok(f) => f,
@@ -677,8 +678,9 @@ fn run_liggghts(
 
 /// Load and validate a scenario; on bad input print the error (exit code 2 follows).
 fn compare_dir(out: &Option<PathBuf>, model: &mixdem::model::Model) -> PathBuf {
-    out.clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-compare", model.name)))
+    out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("{}-compare", scenario::slug(&model.name)))
+    })
 }
 
 fn load(path: &std::path::Path) -> Option<mixdem::model::Model> {

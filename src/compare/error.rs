@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::external::ExternalError;
-use crate::run::timestep::UnstableTimeStep;
+use crate::run::timestep::TimeStepError;
 
 /// Most steps a duration may ask for: 10⁹ steps are days of computing even for a bed of
 /// a thousand grains at 0.1 µs per particle-step (`bench speed`'s figures); a duration
@@ -15,7 +15,7 @@ pub const MAX_STEPS: f64 = 1e9;
 pub enum CompareError {
     /// The time step is above the stability limit.
     #[error(transparent)]
-    TimeStep(#[from] UnstableTimeStep),
+    TimeStep(#[from] TimeStepError),
     /// A duration that is not a positive number of seconds.
     #[error("--duration {0}: give a positive, finite number of seconds")]
     Duration(f64),

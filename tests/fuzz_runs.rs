@@ -87,11 +87,34 @@ struct Case {
     failures: Vec<String>,
 }
 
+/// Draws of a scenario whose explicit grains the loader found inside a mesh wall: the
+/// generator places explicit rows without the meshes' geometry, so the loader's own
+/// start-up overlap check is the rejection step, and the scenario is drawn again from a
+/// seed derived from `seed` (deterministic: a seed replays the same scenario).
+const MESH_REDRAWS: u64 = 8;
+
+/// The scenario of `seed`, redrawn while its explicit grains lie in a mesh (see
+/// [`MESH_REDRAWS`]), with the loader's verdict on the last draw.
+fn draw(seed: u64) -> (String, Result<(), String>) {
+    let mut text = scene::scenario(seed);
+    for k in 1..=MESH_REDRAWS {
+        match mixdem::scenario::load_str(&text, Path::new("fuzz.json")) {
+            Ok(_) => return (text, Ok(())),
+            Err(e) if k < MESH_REDRAWS && e.to_string().contains("of the mesh") => {
+                text = scene::scenario(seed ^ (k << 48));
+            }
+            Err(e) => return (text, Err(e.to_string())),
+        }
+    }
+    let verdict = mixdem::scenario::load_str(&text, Path::new("fuzz.json"));
+    (text, verdict.map(|_| ()).map_err(|e| e.to_string()))
+}
+
 fn fuzz_one(seed: u64, fail_dir: &Path) -> Case {
-    let text = scene::scenario(seed);
-    if let Err(e) = mixdem::scenario::load_str(&text, Path::new("fuzz.json")) {
+    let (text, verdict) = draw(seed);
+    if let Err(e) = verdict {
         return Case {
-            refused: Some(e.to_string()),
+            refused: Some(e),
             ..Case::default()
         };
     }

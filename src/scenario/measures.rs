@@ -110,22 +110,6 @@ fn mixing(
             format!("use a count such as {MIN_COUNT}"),
         ));
     }
-    // a cell is used with min_count particles: with fewer than 2 × min_count particles at
-    // most one cell is, and Lacey's index is undefined for the whole run
-    let particles = particle_count(grains);
-    if spec.mixing.is_some() && particles < 2 * min_count {
-        return Err(cx.invalid(
-            f("min_count"),
-            format!(
-                "= {min_count}: the {particles} particles of the scene can fill at most one \
-                 cell of {min_count}, and Lacey's index needs two cells or more"
-            ),
-            format!(
-                "use a min_count of at most {} (or add grains, or remove measures.mixing)",
-                (particles / 2).max(1)
-            ),
-        ));
-    }
     let threshold = m.threshold.unwrap_or(THRESHOLD);
     if !(threshold > 0.0 && threshold <= 1.0) {
         return Err(cx.invalid(
@@ -277,16 +261,3 @@ fn default_view(axis: Option<VesselAxis>, gravity: Vec3) -> View {
 
 /// The number of snapshots drawn when no times are given.
 pub const DEFAULT_SNAPSHOTS: usize = SNAPSHOTS;
-
-/// Particles: free spheres, plus one per clump.
-fn particle_count(grains: &GrainSet) -> usize {
-    let free = (0..grains.len())
-        .filter(|&i| {
-            grains
-                .clump
-                .get(i)
-                .is_none_or(|&c| c == crate::model::NO_CLUMP)
-        })
-        .count();
-    free + grains.clumps.len()
-}

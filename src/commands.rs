@@ -41,24 +41,24 @@ pub fn finish(
                     s => format!("signal {s}"),
                 };
                 eprintln!(
-                    "{}: stopped by {name} at step {} (t = {:.4} s); outputs so far are in \
+                    "{}: stopped by {name} at step {} (t = {} s); outputs so far are in \
                      {}; {next}",
                     model.name,
                     report.steps,
-                    report.time_s,
+                    run::seconds(report.time_s),
                     out_dir.display()
                 );
                 return Ok(ExitCode::from(crate::lifecycle::exit_code(sig)));
             }
             if !quiet {
                 eprintln!(
-                    "{}: {}, {} steps of dt = {:e} s ({}), t = {:.4} s in {:.1} s; outputs in {}",
+                    "{}: {}, {} steps of dt = {:e} s ({}), t = {} s in {:.1} s; outputs in {}",
                     model.name,
                     model.grains.describe(),
                     report.steps,
                     report.dt.dt_s,
                     report.dt.how,
-                    report.time_s,
+                    run::seconds(report.time_s),
                     report.wall_s,
                     out_dir.display()
                 );

@@ -13,6 +13,18 @@ use anyhow::{Context, bail};
 use mixdem::measure::beverloo::{self, C_PAPER, Rate};
 use mixdem::model::{Model, WallShape};
 
+/// A run folder that cannot be read as a silo run (bad input: exit 2, not an output error).
+#[derive(Debug)]
+pub struct BadRun(pub anyhow::Error);
+
+impl std::fmt::Display for BadRun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:#}", self.0)
+    }
+}
+
+impl std::error::Error for BadRun {}
+
 /// One run's case and rate.
 struct Run {
     dir: PathBuf,
@@ -219,8 +231,8 @@ pub fn beverloo(
 ) -> anyhow::Result<()> {
     let runs: Vec<Run> = dirs
         .iter()
-        .map(|d| read_run(d, after_open_s, until_s))
-        .collect::<anyhow::Result<_>>()?;
+        .map(|d| read_run(d, after_open_s, until_s).map_err(BadRun))
+        .collect::<Result<_, BadRun>>()?;
     // one fit per backend and friction setting, over its orifices
     let mut groups: BTreeMap<(String, String, String), Vec<usize>> = BTreeMap::new();
     for (i, r) in runs.iter().enumerate() {

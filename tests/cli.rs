@@ -310,3 +310,27 @@ fn mesh_writes_generated_parts_and_names_bad_parameters() {
     let o = mixdem(&["mesh"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("ribbon: helical ribbon mixer"));
 }
+
+/// Output into a pipe whose reader is gone (`mixdem schema | head -0`) ends the process
+/// quietly, by SIGPIPE as any Unix tool, and is not reported as a bug (exit 70).
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_pipe_is_not_a_bug() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_mixdem"))
+        .arg("schema")
+        .stdout(writer)
+        .output()
+        .expect("mixdem runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_ne!(o.status.code(), Some(70), "reported as a bug: {err}");
+    assert!(!err.contains("bug"), "{err}");
+    assert_eq!(
+        o.status.signal(),
+        Some(13),
+        "not ended by SIGPIPE: {:?}",
+        o.status
+    );
+}

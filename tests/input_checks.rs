@@ -96,6 +96,30 @@ fn a_duration_beyond_the_step_limit_is_refused() {
     assert!(e.contains("Fix: give a duration of at most"), "{e}");
 }
 
+/// A refused `--duration` leaves an earlier run in the same folder as it was: the check
+/// comes before the new run clears the folder.
+#[test]
+fn a_refused_duration_leaves_the_earlier_run_in_its_folder() {
+    let dir = tmp_dir("long-keep");
+    let file = write(&dir, "keep.json", &scene("", "", ""));
+    let (f, out) = (file.to_str().unwrap(), dir.join("out"));
+    let out = out.to_str().unwrap();
+    let first = mixdem_in(&dir, &["run", "--quiet", "--steps", "5", "--out", out, f]);
+    assert_eq!(first.status.code(), Some(0), "{}", stderr(&first));
+    let before = std::fs::read(dir.join("out/summary.csv")).unwrap();
+    let o = mixdem_in(
+        &dir,
+        &["run", "--quiet", "--duration", "1e300", "--out", out, f],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let after = std::fs::read(dir.join("out/summary.csv"));
+    assert_eq!(
+        after.ok(),
+        Some(before),
+        "the earlier run's summary.csv was touched"
+    );
+}
+
 /// Grains of 1e-300 m need dt ≈ 1e-303 s: refused, blaming the grain size (not
 /// young_pa, which is sane).
 #[test]

@@ -310,6 +310,8 @@ fn resume_and_beverloo_find_the_scenario_from_another_folder() {
         .current_dir(&elsewhere)
         .args(["beverloo", out.to_str().unwrap()]));
     assert!(stderr(&o).contains("not a silo"), "{}", stderr(&o));
+    // a run folder that is no silo run is bad input, not an output error
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&elsewhere);
 }

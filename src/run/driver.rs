@@ -164,17 +164,18 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     let dt = timestep::choose(model, &laws, opts.allow_unstable)?;
     let dir = &opts.out_dir;
     let mkdir = |p: &Path| std::fs::create_dir_all(p).map_err(|e| OutputError::new(p, e));
+    let duration = opts.duration_s.unwrap_or(model.control.duration_s);
+    let total = model.control.settle_s + duration;
+    if opts.steps.is_none() {
+        // refused before anything in the folder is touched
+        timestep::check_steps(model, &dt, total, opts.duration_s).map_err(TimeStepError::from)?;
+    }
     mkdir(dir)?;
     if start.is_none() {
         super::folder::clear(dir)?;
     }
     if model.control.write_particles {
         mkdir(&dir.join("particles"))?;
-    }
-    let duration = opts.duration_s.unwrap_or(model.control.duration_s);
-    let total = model.control.settle_s + duration;
-    if opts.steps.is_none() {
-        timestep::check_steps(model, &dt, total, opts.duration_s).map_err(TimeStepError::from)?;
     }
     let steps = opts
         .steps
@@ -333,7 +334,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
                 sink(&mut sim.state);
                 output(sim, &mut at, &mut writer, &mut obs)?;
                 bar.set_position(n);
-                bar.set_message(format!("t = {:.4} s", sim.state.time));
+                bar.set_message(format!("t = {} s", seconds(sim.state.time)));
             }
             let saved = ck_every.is_some_and(|c| n % c == 0) && n < steps;
             if saved {
@@ -486,4 +487,14 @@ fn write_run_json(
     let path = opts.out_dir.join("run.json");
     let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     write_atomic(&path, text.as_bytes())
+}
+
+/// A simulated time for messages: four decimals, or e-notation past 10⁴ s (a huge fixed
+/// dt run with `--allow-unstable` would otherwise print a hundred digits).
+pub fn seconds(t: f64) -> String {
+    if t.is_finite() && t.abs() < 1e4 {
+        format!("{t:.4}")
+    } else {
+        format!("{t:.4e}")
+    }
 }

@@ -12,6 +12,6 @@ pub mod stop;
 pub mod timestep;
 
 pub use checkpoint::{Checkpoint, CheckpointError};
-pub use driver::{BackendKind, RunError, RunOptions, RunReport, resume, run};
+pub use driver::{BackendKind, RunError, RunOptions, RunReport, resume, run, seconds};
 pub use needs::{Needs, Skipped};
 pub use simulation::Simulation;

@@ -172,6 +172,14 @@ pub fn check_steps(
             format!("the automatic time step (limited by {by})"),
         )
     };
+    let fix = if usable {
+        format!(
+            "shorten the run (settle_s + duration_s) to at most {} s, or {fix}",
+            num(MAX_STEPS * dt)
+        )
+    } else {
+        fix
+    };
     let problem = if usable {
         format!(
             "{what} is {} s, so the {} s of the run (settle_s + duration_s) take {} steps, \

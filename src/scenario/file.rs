@@ -204,8 +204,8 @@ pub struct RunSpec {
     #[serde(default = "default_seed")]
     pub seed: u64,
     /// A sink: grains whose centre falls below this height (m, along z) leave the scene,
-    /// checked at every output (a silo's discharge; `discharge.csv` counts them). Default:
-    /// none.
+    /// checked every 10 steps and at every output (a silo's discharge; summary.csv's
+    /// `removed` and `removed_kg` count them). Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sink_below_z_m: Option<f64>,
     /// The stability guard stops the run when an overlap passes this fraction of the

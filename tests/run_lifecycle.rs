@@ -117,7 +117,9 @@ fn sigterm_stops_with_a_checkpoint_and_resume_ends_as_an_unstopped_run() {
     let args = |out: &Path| {
         let mut c = mixdem();
         c.args(["run", drop_scenario().to_str().unwrap(), "--quiet"])
-            .args(["--duration", "1.5", "--checkpoint-every", "0.05"])
+            // long enough (a few seconds) that the signal surely comes before the end,
+            // on an idle machine or a loaded one
+            .args(["--duration", "5", "--checkpoint-every", "0.05"])
             .args(["--out", out.to_str().unwrap()]);
         c
     };

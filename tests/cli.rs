@@ -5,22 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn mixdem(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mixdem"))
-        .args(args)
-        .output()
-        .expect("mixdem runs")
-}
+mod bin;
+use bin::{mixdem, stderr};
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mixdem-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    bin::tmp_dir("cli", name)
 }
 
 fn repo(p: &str) -> String {

@@ -11,6 +11,9 @@ use mixdem::contact::PairTable;
 use mixdem::dynamics::timestep::{Driver, damped_bound, limits, stiffness_field};
 use mixdem::scenario::{load_path, load_str, slug};
 
+mod bin;
+use bin::stderr;
+
 fn mixdem_in(cwd: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_mixdem"))
         .args(args)
@@ -20,14 +23,7 @@ fn mixdem_in(cwd: &Path, args: &[&str]) -> Output {
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mixdem-inputs-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    bin::tmp_dir("inputs", name)
 }
 
 /// A small scene: 8 grains in a box on a floor; `material` and `top` are spliced into the

@@ -8,6 +8,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
 
+mod bin;
+use bin::stderr;
+
 fn mixdem() -> Command {
     Command::new(env!("CARGO_BIN_EXE_mixdem"))
 }
@@ -17,14 +20,7 @@ fn run(cmd: &mut Command) -> Output {
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mixdem-life-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    bin::tmp_dir("life", name)
 }
 
 fn repo(p: &str) -> PathBuf {

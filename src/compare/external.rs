@@ -121,9 +121,29 @@ pub fn read_csv_frame(path: &Path) -> Result<Frame, ExternalError> {
             num(cols[3])?,
             num(cols[4])?,
         ];
-        rows.push((v[0] as u64, v[1], Vec3::new(v[2], v[3], v[4])));
+        // ids are whole numbers (f64 holds them exactly below 2^53)
+        if !(v[0] >= 0.0 && v[0].fract() == 0.0 && v[0] < 9.007_199_254_740_992e15) {
+            return Err(ExternalError::Format {
+                path: path.into(),
+                line: k + 2,
+                problem: format!("id {} is not a whole number 0 or more", v[0]),
+            });
+        }
+        rows.push((v[0] as u64, v[1], Vec3::new(v[2], v[3], v[4]), k + 2));
     }
     rows.sort_by_key(|r| r.0);
+    if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(ExternalError::Format {
+            path: path.into(),
+            line: w[1].3.max(w[0].3),
+            problem: format!(
+                "id {} appears twice (lines {} and {})",
+                w[0].0,
+                w[0].3.min(w[1].3),
+                w[0].3.max(w[1].3)
+            ),
+        });
+    }
     Ok(Frame {
         path: path.to_path_buf(),
         ids: rows.iter().map(|r| r.0).collect(),
@@ -160,4 +180,37 @@ pub fn load_frames(dir: &Path) -> Result<Vec<Frame>, ExternalError> {
         return Ok(frames.into_iter().map(|f| f.1).collect());
     }
     files.iter().map(|f| read_csv_frame(f)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(name: &str, body: &str) -> Result<Frame, ExternalError> {
+        let dir = std::env::temp_dir().join(format!("mixdem-ext-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("000000.csv");
+        std::fs::write(&p, format!("id,r_m,x_m,y_m,z_m\n{body}")).unwrap();
+        let r = read_csv_frame(&p);
+        let _ = std::fs::remove_dir_all(&dir);
+        r
+    }
+
+    /// A particle CSV's ids are whole and unique: a fractional id was truncated into
+    /// another grain's, and a repeated one paired two grains with one.
+    #[test]
+    fn ids_are_whole_and_unique() {
+        let ok = frame("ok", "1,0.01,0,0,0\n0,0.01,1,0,0\n").unwrap();
+        assert_eq!(ok.ids, vec![0, 1]);
+        let e = frame("frac", "0,0.01,0,0,0\n1.5,0.01,1,0,0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(":3: id 1.5 is not a whole number"), "{e}");
+        let e = frame("neg", "-1,0.01,0,0,0\n").unwrap_err().to_string();
+        assert!(e.contains("id -1 is not a whole number"), "{e}");
+        let e = frame("twice", "4,0.01,0,0,0\n2,0.01,1,0,0\n4,0.01,2,0,0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("id 4 appears twice (lines 2 and 4)"), "{e}");
+    }
 }

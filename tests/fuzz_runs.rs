@@ -220,7 +220,7 @@ fn fuzz_200_random_scenarios_on_both_backends_and_thread_counts() {
 }
 
 #[test]
-#[ignore = "thousands of runs: an hour or more"]
+#[ignore = "5,000 scenarios, 20,000 runs of the binary: about 30 minutes on 2 cores (compare/fuzz/fuzz_5000.txt)"]
 fn fuzz_many() {
     fuzz(
         env_u64("MIXDEM_FUZZ_SEED", 1_000_000),

@@ -9,7 +9,7 @@ mod particles;
 pub mod plot;
 pub mod render;
 mod summary;
-mod table;
+pub mod table;
 pub mod vtk;
 
 pub use atomic::{OutputError, write_atomic};

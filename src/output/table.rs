@@ -7,6 +7,16 @@ use std::path::{Path, PathBuf};
 
 use super::OutputError;
 
+/// `s` as one CSV field: quoted (inner quotes doubled) when it holds a comma, a quote or a
+/// line break, so that a wall named "a, b" stays one column.
+pub fn field(s: &str) -> std::borrow::Cow<'_, str> {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\"")).into()
+    } else {
+        s.into()
+    }
+}
+
 /// Appends rows to a CSV file.
 pub struct Table {
     path: PathBuf,

@@ -66,16 +66,6 @@ pub struct Observers<'m> {
     snapshot_times: Vec<f64>,
 }
 
-/// `s` as one CSV field: quoted (with inner quotes doubled) when it holds a comma, a
-/// quote or a line break, so a wall named "a, b" stays one column.
-fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\"")).into()
-    } else {
-        s.into()
-    }
-}
-
 fn header(k: usize, model: &Model) -> String {
     match k {
         0 => "t_s,wall,force_x_N,force_y_N,force_z_N,torque_x_Nm,torque_y_Nm,torque_z_Nm,torque_Nm,omega_rad_s,power_W,work_J".into(),
@@ -208,7 +198,7 @@ impl<'m> Observers<'m> {
                 0,
                 &format!(
                     "{t:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{about},{omega:e},{power:e},{:e}",
-                    csv_field(&wall.name),
+                    crate::output::table::field(&wall.name),
                     force.x,
                     force.y,
                     force.z,
@@ -283,10 +273,7 @@ impl<'m> Observers<'m> {
                 .filter(|&k| p.present[k])
                 .map(|k| (p.x[k], self.state.tracer[k]))
                 .unzip();
-            // every used cell holding one grain leaves the index 0/0: no value, as with no
-            // used cell at all
-            let row = match lacey(&pts, &tr, m.cell_m, m.min_count).filter(|l| l.lacey.is_finite())
-            {
+            let row = match lacey(&pts, &tr, m.cell_m, m.min_count) {
                 Some(l) => {
                     if l.lacey >= m.threshold {
                         self.state.mixed_since.get_or_insert(t);

@@ -16,3 +16,16 @@ pub struct ContactState {
     /// The contact slides (dynamic friction applies).
     pub sliding: bool,
 }
+
+impl ContactState {
+    /// The same contact's history seen from its other grain (the pair (j, i) for (i, j)):
+    /// the tangential spring ξ and the rolling torque are each grain's opposite, so they
+    /// change sign; the largest overlap and the sliding flag are the pair's.
+    pub fn swapped(self) -> ContactState {
+        ContactState {
+            xi: -self.xi,
+            m_roll: -self.m_roll,
+            ..self
+        }
+    }
+}

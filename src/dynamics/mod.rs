@@ -5,6 +5,7 @@ pub mod clumps;
 pub mod integrator;
 pub mod interact;
 pub mod ledger;
+mod reorder;
 pub mod state;
 pub mod timestep;
 

@@ -20,6 +20,7 @@ mod chunked;
 mod moving;
 mod near;
 mod neighbours;
+mod order;
 mod team;
 mod team_step;
 mod walls;
@@ -42,6 +43,7 @@ use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats, Velocity
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::model::Pose;
+use order::{Order, sort_due};
 use walls::{Scratch, WallPass, poses_at};
 
 /// How a backend finds candidate contacts.
@@ -71,6 +73,13 @@ pub trait Search: Send + Sync {
     fn place_walls(&mut self, poses: &[Pose]) {
         let _ = poses;
     }
+
+    /// The engine moved its grains to other slots: slot k now holds the grain that was
+    /// in slot `from[k]` (`to` is the inverse). A search that keeps anything by slot
+    /// moves it along (default: nothing kept).
+    fn reorder(&mut self, from: &[u32], to: &[u32]) {
+        let _ = (from, to);
+    }
 }
 
 /// What a checkpoint keeps of an engine: every contact history, so that a resumed run
@@ -85,6 +94,9 @@ pub struct Histories {
     pub walls: Vec<(u32, Vec<WallSlot>)>,
     /// The energy ledger so far.
     pub ledger: Ledger,
+    /// The grain id in each of the engine's slots (`order.rs`; empty: ids in order).
+    #[serde(default)]
+    pub order: Vec<u32>,
 }
 
 /// Settings of the engine.
@@ -116,6 +128,11 @@ pub struct Engine<S: Search> {
     wall_out: Vec<(GrainForces, StepStats)>,
     /// Energy the contacts took since the start of the run.
     loss: LossSum,
+    /// Where each grain sits in `work`.
+    order: Order,
+    /// The grains in the engine's slots (`order.rs`): a copy of the caller's state,
+    /// taken on entry, whose motion goes back on exit.
+    work: GrainState,
 }
 
 impl<S: Search> Engine<S> {
@@ -142,6 +159,8 @@ impl<S: Search> Engine<S> {
             scratch: Scratch::default(),
             wall_out: Vec::new(),
             loss: LossSum::default(),
+            order: Order::new(model),
+            work: GrainState::default(),
         }
     }
 
@@ -172,23 +191,34 @@ impl<S: Search> Backend for Engine<S> {
 
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         self.step += 1;
-        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
-            self.forces_serial(s, ia);
-        } else {
-            self.forces_parallel(s, ia);
+        let mut work = self.enter(s);
+        if sort_due(self.step) {
+            self.resort(&mut work);
         }
+        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
+            self.forces_serial(&mut work, ia);
+        } else {
+            self.forces_parallel(&mut work, ia);
+        }
+        work.scatter_forces_into(s, &self.order.id_of);
+        self.work = work;
+        ia.stats = self.order.stats_to_ids(ia.stats);
     }
 
     fn wall_features(&self, i: usize) -> Vec<(u32, u32)> {
-        self.near.features(i)
+        match self.order.slot_of.get(i) {
+            Some(&k) => self.near.features(k as usize),
+            None => Vec::new(),
+        }
     }
 
     fn histories(&self) -> Histories {
         Histories {
             evaluations: self.step,
-            pairs: self.list.touching(),
-            walls: self.near.histories(),
+            pairs: self.order.pairs_to_ids(self.list.touching()),
+            walls: self.order.walls_to_ids(self.near.histories()),
             ledger: self.ledger(),
+            order: self.order.id_of.clone(),
         }
     }
 
@@ -201,8 +231,17 @@ impl<S: Search> Backend for Engine<S> {
 
     fn restore(&mut self, h: Histories, s: &GrainState) {
         self.step = h.evaluations;
-        self.list.carry(h.pairs);
-        self.near.carry(h.walls);
+        // the slots of the stopped run (a checkpoint without them: keep these)
+        let before = self.order.clone();
+        if self.order.set(&h.order) {
+            let (from, to) = before.moves_to(&self.order.id_of);
+            self.search.reorder(&from, &to);
+        }
+        let mut work = std::mem::take(&mut self.work);
+        work.gather_from(s, &self.order.id_of, &self.order.slot_of);
+        self.work = work;
+        self.list.carry(self.order.pairs_to_slots(h.pairs));
+        self.near.carry(self.order.walls_to_slots(h.walls));
         self.near.set_wall_loads(h.ledger.walls);
         self.loss = h.ledger.loss;
         // a build at the saved positions carries them over: which pairs and walls are
@@ -214,9 +253,10 @@ impl<S: Search> Backend for Engine<S> {
             walls,
             near,
             pool,
+            work,
             ..
         } = self;
-        pool.install(|| rebuild(list, near, walls, search, s, s.time));
+        pool.install(|| rebuild(list, near, walls, search, work, s.time));
     }
 
     fn advance(
@@ -232,11 +272,41 @@ impl<S: Search> Backend for Engine<S> {
         if !s.clumps.is_empty() {
             return None;
         }
-        Some(self.advance_team(s, ia, integ, n, stop))
+        let mut work = self.enter(s);
+        let taken = self.advance_team(&mut work, ia, integ, n, stop);
+        work.scatter_motion_into(s, &self.order.id_of);
+        self.work = work;
+        Some(taken)
     }
 }
 
 impl<S: Search> Engine<S> {
+    /// The caller's grains `s` in this engine's slots (the copy kept in `work`, taken
+    /// out: put it back).
+    fn enter(&mut self, s: &GrainState) -> GrainState {
+        let mut work = std::mem::take(&mut self.work);
+        work.gather_from(s, &self.order.id_of, &self.order.slot_of);
+        work
+    }
+
+    /// Put the grains of `work` in the spatial order of their positions, with every
+    /// history and the search; the list and the near walls are stale until rebuilt.
+    fn resort(&mut self, work: &mut GrainState) {
+        let next = self.order.spatial(work);
+        let (from, to) = self.order.moves_to(&next);
+        let old = std::mem::take(work);
+        work.gather_from(&old, &from, &to);
+        drop(old);
+        self.list
+            .carry(order::remap_pairs(self.list.touching(), &to));
+        let loads = self.near.wall_loads(self.walls.len());
+        self.near
+            .carry(order::remap_walls(self.near.histories(), &to));
+        self.near.set_wall_loads(loads);
+        self.search.reorder(&from, &to);
+        self.order.set(&next);
+    }
+
     fn wall_pass<'a>(&'a self, ia: &'a Interactions, time: f64) -> WallPass<'a, S> {
         WallPass {
             walls: &self.walls,

@@ -27,6 +27,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
 use super::near::Entries;
 use super::neighbours::Hist;
+use super::order::sort_due;
 use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search, rebuild};
@@ -85,10 +86,15 @@ impl<S: Search> Engine<S> {
             s.time = s.step as f64 * integ.dt;
             self.step += steps;
             if steps > 0 {
-                ia.stats = stats;
+                ia.stats = self.order.stats_to_ids(stats);
             }
             if end == End::Done {
                 break;
+            }
+            // the run ended after a drift: the positions are those of the next step,
+            // the next evaluation's (which may start with a sort)
+            if sort_due(self.step + 1) {
+                self.resort(s);
             }
             let Engine {
                 search,
@@ -98,7 +104,6 @@ impl<S: Search> Engine<S> {
                 pool,
                 ..
             } = self;
-            // the run ended after a drift: the positions are those of the next step
             let time = (s.step + 1) as f64 * integ.dt;
             pool.install(|| rebuild(list, near, walls, search, s, time));
             drift = false;
@@ -353,7 +358,7 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                if p.flag || (any_moving && near_ref(time_of(0))) {
+                if p.flag || sort_due(base_step + 1) || (any_moving && near_ref(time_of(0))) {
                     return (0, End::Rebuild, StepStats::default(), LossSum::default());
                 }
             }
@@ -427,7 +432,8 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                if q.flag || (any_moving && near_ref(time_of(steps))) {
+                let sort = sort_due(base_step + steps + 1);
+                if q.flag || sort || (any_moving && near_ref(time_of(steps))) {
                     return (steps, End::Rebuild, p.stats, loss);
                 }
             }

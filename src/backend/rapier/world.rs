@@ -313,6 +313,41 @@ impl Search for RapierSearch {
             .propagate_modified_body_positions_to_colliders(&mut self.colliders);
     }
 
+    /// Free spheres are keyed by slot: their colliders, keys and the pairs kept from
+    /// the broad phase's events move with them; a clump keeps its key, and its spheres
+    /// (together in the new order too) start at their first sphere's new slot.
+    fn reorder(&mut self, from: &[u32], to: &[u32]) {
+        let n = from.len();
+        let free = |key: u32| (key as usize) < n;
+        let rename = |key: u32| if free(key) { to[key as usize] } else { key };
+        let colliders: Vec<ColliderHandle> = from
+            .iter()
+            .map(|&o| self.grain_colliders[o as usize])
+            .collect();
+        self.grain_colliders[..n].copy_from_slice(&colliders);
+        self.key = from.iter().map(|&o| rename(self.key[o as usize])).collect();
+        for (k, &h) in colliders.iter().enumerate() {
+            if h != ColliderHandle::invalid() {
+                self.owners[h.into_raw_parts().0 as usize] = Owner::Grain(k as u32);
+            }
+        }
+        for (k, r) in self.key_grains.iter_mut().enumerate() {
+            *r = if k < n {
+                k as u32..k as u32 + 1
+            } else {
+                let start = to[r.start as usize];
+                start..start + r.len() as u32
+            };
+        }
+        let pair = |k: u64| {
+            let (a, b) = (rename((k >> 32) as u32), rename(k as u32));
+            (a.min(b) as u64) << 32 | a.max(b) as u64
+        };
+        self.grain_pairs = self.grain_pairs.iter().map(|&k| pair(k)).collect();
+        let mesh = |k: u64| (k >> 32) << 32 | rename(k as u32) as u64;
+        self.mesh_pairs = self.mesh_pairs.iter().map(|&k| mesh(k)).collect();
+    }
+
     /// `c` in the mesh's own frame: its BVH is in the collider's local coordinates.
     fn triangles(&self, w: usize, c: Vec3, r: f64, out: &mut Vec<u32>) {
         out.clear();

@@ -143,7 +143,7 @@ mixdem_run() {
   local extra=()
   [ "$full" = 1 ] || extra=(--steps "${steps[$c]}")
   timed "$c" "$run" "$round" "$work" "$bin" run "${scen[$c]}" --backend "$4" --threads "$5" \
-    --quiet --out "$o" "${extra[@]}"
+    --quiet --out "$o" ${extra[@]+"${extra[@]}"}
   rm -rf "$o"
 }
 

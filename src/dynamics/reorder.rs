@@ -1,34 +1,28 @@
-//! A grain state copied into another slot order, and its motion copied back.
+//! A grain state moved into another slot order.
 //!
-//! The force engine keeps its own copy of the grains in a spatial order
-//! (`backend::engine::order`): a grain's slot there is not its id. These are the two
-//! copies between the caller's state (by id) and the engine's (by slot).
+//! The force engine works on the grains in a spatial order (`backend::engine::order`):
+//! a grain's slot there is not its id. It takes the caller's state into its slots on
+//! entry and gives it back in id order on exit; each is one move of every field, and at
+//! no time are there two copies of more than one field.
 
 use super::GrainState;
 use super::clumps::Clumps;
 
-/// `dst` cleared and filled with `src[from[k]]` for every k.
-fn gather<T: Copy>(dst: &mut Vec<T>, src: &[T], from: &[u32]) {
-    dst.clear();
-    dst.extend(from.iter().map(|&o| src[o as usize]));
-}
-
-/// `dst[id_of[k]] = src[k]` for every k.
-fn scatter<T: Copy>(dst: &mut [T], src: &[T], id_of: &[u32]) {
-    for (&t, v) in id_of.iter().zip(src) {
-        dst[t as usize] = *v;
-    }
+/// `v` in the order `from`: element k is `v[from[k]]` (the old vector is freed).
+fn gathered<T: Copy>(v: &mut Vec<T>, from: &[u32]) -> Vec<T> {
+    let old = std::mem::take(v);
+    from.iter().map(|&o| old[o as usize]).collect()
 }
 
 impl GrainState {
-    /// Make this state the grains of `src` in the order `from`: slot k holds grain
-    /// `from[k]` of `src`, and `to` is the inverse (`to[from[k]] == k`).
+    /// Take the grains out of this state (left empty but for its time and step) into a
+    /// state whose slot k holds grain `from[k]`; `to` is the inverse (`to[from[k]] == k`).
     ///
-    /// `from` must keep each clump's spheres together and in their order (the order
-    /// `backend::engine::order` makes does), so that a clump's spheres stay the run
-    /// `first..first + count` of its slots.
-    pub fn gather_from(&mut self, src: &GrainState, from: &[u32], to: &[u32]) {
-        // every field named: a field added to the state must be placed here too
+    /// `from` must keep each clump's spheres together and in their order (as the
+    /// engine's order does), so that a clump's spheres stay the run `first..first +
+    /// count` of their slots. Moving back is the same call with `to` and `from`.
+    pub fn take_reordered(&mut self, from: &[u32], to: &[u32]) -> GrainState {
+        // every field named: a field added to the state must be moved here too
         let GrainState {
             time,
             step,
@@ -52,63 +46,43 @@ impl GrainState {
             clump,
             clumps,
         } = self;
-        *time = src.time;
-        *step = src.step;
-        gather(radius, &src.radius, from);
-        gather(mass, &src.mass, from);
-        gather(inertia, &src.inertia, from);
-        gather(material, &src.material, from);
-        gather(species, &src.species, from);
-        gather(rotation_locked, &src.rotation_locked, from);
-        gather(x, &src.x, from);
-        gather(v, &src.v, from);
-        gather(w, &src.w, from);
-        gather(q, &src.q, from);
-        gather(v_pred, &src.v_pred, from);
-        gather(w_pred, &src.w_pred, from);
-        gather(f, &src.f, from);
-        gather(t, &src.t, from);
-        gather(impulse, &src.impulse, from);
-        gather(removed, &src.removed, from);
-        *removed_count = src.removed_count;
-        gather(clump, &src.clump, from);
-        gather_clumps(clumps, &src.clumps, from, to);
-    }
-
-    /// Copy the motion of every slot k (position, velocities, orientation, forces) back
-    /// to grain `id_of[k]` of `dst`, with the time and step.
-    pub fn scatter_motion_into(&self, dst: &mut GrainState, id_of: &[u32]) {
-        dst.time = self.time;
-        dst.step = self.step;
-        scatter(&mut dst.x, &self.x, id_of);
-        scatter(&mut dst.v, &self.v, id_of);
-        scatter(&mut dst.w, &self.w, id_of);
-        scatter(&mut dst.q, &self.q, id_of);
-        scatter(&mut dst.v_pred, &self.v_pred, id_of);
-        scatter(&mut dst.w_pred, &self.w_pred, id_of);
-        self.scatter_forces_into(dst, id_of);
-    }
-
-    /// Copy the forces, torques and impulses of every slot k back to grain `id_of[k]`.
-    pub fn scatter_forces_into(&self, dst: &mut GrainState, id_of: &[u32]) {
-        scatter(&mut dst.f, &self.f, id_of);
-        scatter(&mut dst.t, &self.t, id_of);
-        scatter(&mut dst.impulse, &self.impulse, id_of);
+        GrainState {
+            time: *time,
+            step: *step,
+            radius: gathered(radius, from),
+            mass: gathered(mass, from),
+            inertia: gathered(inertia, from),
+            material: gathered(material, from),
+            species: gathered(species, from),
+            rotation_locked: gathered(rotation_locked, from),
+            x: gathered(x, from),
+            v: gathered(v, from),
+            w: gathered(w, from),
+            q: gathered(q, from),
+            v_pred: gathered(v_pred, from),
+            w_pred: gathered(w_pred, from),
+            f: gathered(f, from),
+            t: gathered(t, from),
+            impulse: gathered(impulse, from),
+            removed: gathered(removed, from),
+            removed_count: *removed_count,
+            clump: gathered(clump, from),
+            clumps: reordered_clumps(std::mem::take(clumps), from, to),
+        }
     }
 }
 
-/// The clumps of `src` with their spheres in the slots of `from` (inverse `to`): the
-/// bodies as they are, each clump's first sphere and the spheres' offsets moved.
-fn gather_clumps(dst: &mut Clumps, src: &Clumps, from: &[u32], to: &[u32]) {
-    if src.is_empty() {
-        *dst = Clumps::default();
-        return;
+/// `c` with its spheres in the slots of `from` (inverse `to`): the bodies as they are,
+/// each clump's first sphere and the spheres' offsets moved.
+fn reordered_clumps(mut c: Clumps, from: &[u32], to: &[u32]) -> Clumps {
+    if c.is_empty() {
+        return c;
     }
-    dst.clone_from(src);
-    for f in &mut dst.first {
+    for f in &mut c.first {
         *f = to[*f as usize];
     }
-    gather(&mut dst.offset, &src.offset, from);
+    c.offset = gathered(&mut c.offset, from);
+    c
 }
 
 #[cfg(test)]
@@ -117,7 +91,7 @@ mod tests {
     use crate::math::Vec3;
 
     #[test]
-    fn a_gathered_state_scatters_back_to_the_original() {
+    fn a_reordered_state_moves_back_to_the_original() {
         let m = crate::experiments::build::small_bed(4, 3, 0.01, 0.0, 5);
         let mut s = GrainState::new(&m);
         for (i, (x, v)) in s.x.iter_mut().zip(&mut s.v).enumerate() {
@@ -127,21 +101,19 @@ mod tests {
         s.f.iter_mut()
             .enumerate()
             .for_each(|(i, f)| *f = Vec3::splat(i as f64));
+        let original = s.clone();
         let n = s.len() as u32;
-        // a reversal: every grain changes slot
-        let from: Vec<u32> = (0..n).rev().collect();
-        let mut to = vec![0u32; from.len()];
-        from.iter()
-            .enumerate()
-            .for_each(|(k, &o)| to[o as usize] = k as u32);
-        let mut work = GrainState::new(&m);
-        work.gather_from(&s, &from, &to);
-        assert_eq!(work.x[0], s.x[(n - 1) as usize]);
-        assert_eq!(work.radius[1], s.radius[(n - 2) as usize]);
-        let mut back = GrainState::new(&m);
-        work.scatter_motion_into(&mut back, &from);
-        assert_eq!(back.x, s.x);
-        assert_eq!(back.v, s.v);
-        assert_eq!(back.f, s.f);
+        // a rotation by 5: every grain changes slot
+        let from: Vec<u32> = (0..n).map(|k| (k + 5) % n).collect();
+        let to: Vec<u32> = (0..n).map(|i| (i + n - 5) % n).collect();
+        let mut work = s.take_reordered(&from, &to);
+        assert!(s.x.is_empty(), "taken out");
+        assert_eq!(work.x[0], original.x[5]);
+        assert_eq!(work.radius[1], original.radius[6]);
+        let back = work.take_reordered(&to, &from);
+        assert_eq!(back.x, original.x);
+        assert_eq!(back.v, original.v);
+        assert_eq!(back.f, original.f);
+        assert_eq!(back.radius, original.radius);
     }
 }

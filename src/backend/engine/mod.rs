@@ -128,11 +128,9 @@ pub struct Engine<S: Search> {
     wall_out: Vec<(GrainForces, StepStats)>,
     /// Energy the contacts took since the start of the run.
     loss: LossSum,
-    /// Where each grain sits in `work`.
+    /// Which grain is in which of the engine's slots (`order.rs`): the engine takes the
+    /// caller's grains into its slots on entry and gives them back on exit.
     order: Order,
-    /// The grains in the engine's slots (`order.rs`): a copy of the caller's state,
-    /// taken on entry, whose motion goes back on exit.
-    work: GrainState,
 }
 
 impl<S: Search> Engine<S> {
@@ -160,7 +158,6 @@ impl<S: Search> Engine<S> {
             wall_out: Vec::new(),
             loss: LossSum::default(),
             order: Order::new(model),
-            work: GrainState::default(),
         }
     }
 
@@ -195,13 +192,12 @@ impl<S: Search> Backend for Engine<S> {
         if sort_due(self.step) {
             self.resort(&mut work);
         }
-        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
+        if self.threads() == 1 || work.len() < PARALLEL_MIN_GRAINS {
             self.forces_serial(&mut work, ia);
         } else {
             self.forces_parallel(&mut work, ia);
         }
-        work.scatter_forces_into(s, &self.order.id_of);
-        self.work = work;
+        self.leave(work, s);
         ia.stats = self.order.stats_to_ids(ia.stats);
     }
 
@@ -237,9 +233,7 @@ impl<S: Search> Backend for Engine<S> {
             let (from, to) = before.moves_to(&self.order.id_of);
             self.search.reorder(&from, &to);
         }
-        let mut work = std::mem::take(&mut self.work);
-        work.gather_from(s, &self.order.id_of, &self.order.slot_of);
-        self.work = work;
+        let work = s.clone().take_reordered(&self.order.id_of, &self.order.slot_of);
         self.list.carry(self.order.pairs_to_slots(h.pairs));
         self.near.carry(self.order.walls_to_slots(h.walls));
         self.near.set_wall_loads(h.ledger.walls);
@@ -253,10 +247,9 @@ impl<S: Search> Backend for Engine<S> {
             walls,
             near,
             pool,
-            work,
             ..
         } = self;
-        pool.install(|| rebuild(list, near, walls, search, work, s.time));
+        pool.install(|| rebuild(list, near, walls, search, &work, s.time));
     }
 
     fn advance(
@@ -274,19 +267,20 @@ impl<S: Search> Backend for Engine<S> {
         }
         let mut work = self.enter(s);
         let taken = self.advance_team(&mut work, ia, integ, n, stop);
-        work.scatter_motion_into(s, &self.order.id_of);
-        self.work = work;
+        self.leave(work, s);
         Some(taken)
     }
 }
 
 impl<S: Search> Engine<S> {
-    /// The caller's grains `s` in this engine's slots (the copy kept in `work`, taken
-    /// out: put it back).
-    fn enter(&mut self, s: &GrainState) -> GrainState {
-        let mut work = std::mem::take(&mut self.work);
-        work.gather_from(s, &self.order.id_of, &self.order.slot_of);
-        work
+    /// The caller's grains, taken out of `s` into this engine's slots.
+    fn enter(&self, s: &mut GrainState) -> GrainState {
+        s.take_reordered(&self.order.id_of, &self.order.slot_of)
+    }
+
+    /// The grains of `work` given back to `s` in id order.
+    fn leave(&self, mut work: GrainState, s: &mut GrainState) {
+        *s = work.take_reordered(&self.order.slot_of, &self.order.id_of);
     }
 
     /// Put the grains of `work` in the spatial order of their positions, with every
@@ -294,9 +288,7 @@ impl<S: Search> Engine<S> {
     fn resort(&mut self, work: &mut GrainState) {
         let next = self.order.spatial(work);
         let (from, to) = self.order.moves_to(&next);
-        let old = std::mem::take(work);
-        work.gather_from(&old, &from, &to);
-        drop(old);
+        *work = work.take_reordered(&from, &to);
         self.list
             .carry(order::remap_pairs(self.list.touching(), &to));
         let loads = self.near.wall_loads(self.walls.len());

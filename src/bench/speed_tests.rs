@@ -142,6 +142,7 @@ fn a_short_timing_runs() {
     g.velocity.truncate(keep);
     g.angular_velocity.truncate(keep);
     g.rotation_locked.truncate(keep);
+    g.clump.truncate(keep);
     let r = time_model(&m, BackendKind::Kernel, Some(1), 2, 5);
     assert!(r.us_per_particle_step > 0.0 && r.wall_s > 0.0, "{r:?}");
     if std::path::Path::new("/proc/self/status").exists() {

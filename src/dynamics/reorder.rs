@@ -1,31 +1,51 @@
-//! A grain state moved into another slot order.
+//! A grain state put in another slot order, in place.
 //!
 //! The force engine works on the grains in a spatial order (`backend::engine::order`):
-//! a grain's slot there is not its id. It takes the caller's state into its slots on
-//! entry and gives it back in id order on exit; each is one move of every field, and at
-//! no time are there two copies of more than one field.
+//! a grain's slot there is not its id. It puts the caller's state in its slot order on
+//! entry and back in id order on exit. Each field is permuted in place along the cycles
+//! of the permutation: nothing is allocated but one flag per grain, so a run that enters
+//! the engine every few steps neither copies the state nor churns the heap.
 
 use super::GrainState;
-use super::clumps::Clumps;
 
-/// `v` in the order `from`: element k is `v[from[k]]` (the old vector is freed).
-fn gathered<T: Copy>(v: &mut Vec<T>, from: &[u32]) -> Vec<T> {
-    let old = std::mem::take(v);
-    from.iter().map(|&o| old[o as usize]).collect()
+/// `v` rearranged so that element k is the old `v[from[k]]`, in place (`seen`: scratch).
+fn permute<T: Copy>(v: &mut [T], from: &[u32], seen: &mut Vec<bool>) {
+    seen.clear();
+    seen.resize(v.len(), false);
+    for start in 0..v.len() {
+        if seen[start] {
+            continue;
+        }
+        // walk the cycle through `start`: each slot takes the value of the slot it is
+        // filled from, and the last takes the first's
+        let first = v[start];
+        let mut k = start;
+        loop {
+            seen[k] = true;
+            let o = from[k] as usize;
+            if o == start {
+                v[k] = first;
+                break;
+            }
+            v[k] = v[o];
+            k = o;
+        }
+    }
 }
 
 impl GrainState {
-    /// Take the grains out of this state (left empty but for its time and step) into a
-    /// state whose slot k holds grain `from[k]`; `to` is the inverse (`to[from[k]] == k`).
+    /// Rearrange the grains so that slot k holds the grain that was in slot `from[k]`;
+    /// `to` is the inverse (`to[from[k]] == k`). The inverse call puts them back.
     ///
     /// `from` must keep each clump's spheres together and in their order (as the
     /// engine's order does), so that a clump's spheres stay the run `first..first +
-    /// count` of their slots. Moving back is the same call with `to` and `from`.
-    pub fn take_reordered(&mut self, from: &[u32], to: &[u32]) -> GrainState {
+    /// count` of their slots.
+    pub fn reorder(&mut self, from: &[u32], to: &[u32]) {
+        let seen = &mut Vec::new();
         // every field named: a field added to the state must be moved here too
         let GrainState {
-            time,
-            step,
+            time: _,
+            step: _,
             radius,
             mass,
             inertia,
@@ -42,47 +62,34 @@ impl GrainState {
             t,
             impulse,
             removed,
-            removed_count,
+            removed_count: _,
             clump,
             clumps,
         } = self;
-        GrainState {
-            time: *time,
-            step: *step,
-            radius: gathered(radius, from),
-            mass: gathered(mass, from),
-            inertia: gathered(inertia, from),
-            material: gathered(material, from),
-            species: gathered(species, from),
-            rotation_locked: gathered(rotation_locked, from),
-            x: gathered(x, from),
-            v: gathered(v, from),
-            w: gathered(w, from),
-            q: gathered(q, from),
-            v_pred: gathered(v_pred, from),
-            w_pred: gathered(w_pred, from),
-            f: gathered(f, from),
-            t: gathered(t, from),
-            impulse: gathered(impulse, from),
-            removed: gathered(removed, from),
-            removed_count: *removed_count,
-            clump: gathered(clump, from),
-            clumps: reordered_clumps(std::mem::take(clumps), from, to),
+        permute(radius, from, seen);
+        permute(mass, from, seen);
+        permute(inertia, from, seen);
+        permute(material, from, seen);
+        permute(species, from, seen);
+        permute(rotation_locked, from, seen);
+        permute(x, from, seen);
+        permute(v, from, seen);
+        permute(w, from, seen);
+        permute(q, from, seen);
+        permute(v_pred, from, seen);
+        permute(w_pred, from, seen);
+        permute(f, from, seen);
+        permute(t, from, seen);
+        permute(impulse, from, seen);
+        permute(removed, from, seen);
+        permute(clump, from, seen);
+        if !clumps.is_empty() {
+            for f in &mut clumps.first {
+                *f = to[*f as usize];
+            }
+            permute(&mut clumps.offset, from, seen);
         }
     }
-}
-
-/// `c` with its spheres in the slots of `from` (inverse `to`): the bodies as they are,
-/// each clump's first sphere and the spheres' offsets moved.
-fn reordered_clumps(mut c: Clumps, from: &[u32], to: &[u32]) -> Clumps {
-    if c.is_empty() {
-        return c;
-    }
-    for f in &mut c.first {
-        *f = to[*f as usize];
-    }
-    c.offset = gathered(&mut c.offset, from);
-    c
 }
 
 #[cfg(test)]
@@ -91,7 +98,7 @@ mod tests {
     use crate::math::Vec3;
 
     #[test]
-    fn a_reordered_state_moves_back_to_the_original() {
+    fn a_reordered_state_goes_back_to_the_original() {
         let m = crate::experiments::build::small_bed(4, 3, 0.01, 0.0, 5);
         let mut s = GrainState::new(&m);
         for (i, (x, v)) in s.x.iter_mut().zip(&mut s.v).enumerate() {
@@ -106,11 +113,12 @@ mod tests {
         // a rotation by 5: every grain changes slot
         let from: Vec<u32> = (0..n).map(|k| (k + 5) % n).collect();
         let to: Vec<u32> = (0..n).map(|i| (i + n - 5) % n).collect();
-        let mut work = s.take_reordered(&from, &to);
-        assert!(s.x.is_empty(), "taken out");
-        assert_eq!(work.x[0], original.x[5]);
-        assert_eq!(work.radius[1], original.radius[6]);
-        let back = work.take_reordered(&to, &from);
+        s.reorder(&from, &to);
+        assert_eq!(s.x[0], original.x[5]);
+        assert_eq!(s.radius[1], original.radius[6]);
+        assert_eq!(s.x[n as usize - 1], original.x[4]);
+        let mut back = s.clone();
+        back.reorder(&to, &from);
         assert_eq!(back.x, original.x);
         assert_eq!(back.v, original.v);
         assert_eq!(back.f, original.f);

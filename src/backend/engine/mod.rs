@@ -188,16 +188,16 @@ impl<S: Search> Backend for Engine<S> {
 
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
         self.step += 1;
-        let mut work = self.enter(s);
+        self.enter(s);
         if sort_due(self.step) {
-            self.resort(&mut work);
+            self.resort(s);
         }
-        if self.threads() == 1 || work.len() < PARALLEL_MIN_GRAINS {
-            self.forces_serial(&mut work, ia);
+        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
+            self.forces_serial(s, ia);
         } else {
-            self.forces_parallel(&mut work, ia);
+            self.forces_parallel(s, ia);
         }
-        self.leave(work, s);
+        self.leave(s);
         ia.stats = self.order.stats_to_ids(ia.stats);
     }
 
@@ -233,7 +233,8 @@ impl<S: Search> Backend for Engine<S> {
             let (from, to) = before.moves_to(&self.order.id_of);
             self.search.reorder(&from, &to);
         }
-        let work = s.clone().take_reordered(&self.order.id_of, &self.order.slot_of);
+        let mut work = s.clone();
+        work.reorder(&self.order.id_of, &self.order.slot_of);
         self.list.carry(self.order.pairs_to_slots(h.pairs));
         self.near.carry(self.order.walls_to_slots(h.walls));
         self.near.set_wall_loads(h.ledger.walls);
@@ -265,22 +266,22 @@ impl<S: Search> Backend for Engine<S> {
         if !s.clumps.is_empty() {
             return None;
         }
-        let mut work = self.enter(s);
-        let taken = self.advance_team(&mut work, ia, integ, n, stop);
-        self.leave(work, s);
+        self.enter(s);
+        let taken = self.advance_team(s, ia, integ, n, stop);
+        self.leave(s);
         Some(taken)
     }
 }
 
 impl<S: Search> Engine<S> {
-    /// The caller's grains, taken out of `s` into this engine's slots.
-    fn enter(&self, s: &mut GrainState) -> GrainState {
-        s.take_reordered(&self.order.id_of, &self.order.slot_of)
+    /// The caller's grains `s`, by id, put in this engine's slots.
+    fn enter(&self, s: &mut GrainState) {
+        s.reorder(&self.order.id_of, &self.order.slot_of);
     }
 
-    /// The grains of `work` given back to `s` in id order.
-    fn leave(&self, mut work: GrainState, s: &mut GrainState) {
-        *s = work.take_reordered(&self.order.slot_of, &self.order.id_of);
+    /// The grains `s`, in this engine's slots, put back by id.
+    fn leave(&self, s: &mut GrainState) {
+        s.reorder(&self.order.slot_of, &self.order.id_of);
     }
 
     /// Put the grains of `work` in the spatial order of their positions, with every
@@ -288,7 +289,7 @@ impl<S: Search> Engine<S> {
     fn resort(&mut self, work: &mut GrainState) {
         let next = self.order.spatial(work);
         let (from, to) = self.order.moves_to(&next);
-        *work = work.take_reordered(&from, &to);
+        work.reorder(&from, &to);
         self.list
             .carry(order::remap_pairs(self.list.touching(), &to));
         let loads = self.near.wall_loads(self.walls.len());

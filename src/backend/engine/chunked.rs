@@ -1,24 +1,50 @@
-//! The kernel's parallel force evaluation in grain chunks, bit-identical to the serial one.
+//! The pair evaluation in grain chunks, the same arithmetic whatever the chunking.
 //!
-//! The grains are cut into contiguous index ranges (chunks) with about the same number of
+//! The grains are cut into contiguous slot ranges (chunks) with about the same number of
 //! listed pairs each. A pair whose second grain lies in a later chunk is a *cross* pair.
-//! 1. every grain gets its wall force (parallel over grains);
-//! 2. the cross pairs are evaluated into their outputs (parallel over chunks);
-//! 3. each chunk, in parallel, first adds to its grains the cross pairs where they are
-//!    second, in entry order, then walks its own entries in order as the serial path does:
-//!    a pair inside the chunk is evaluated and added to both grains, a cross pair only to
-//!    its first grain.
+//! 1. every grain gets its wall force (per grain);
+//! 2. the cross pairs are evaluated into their outputs (per chunk);
+//! 3. each chunk first adds to its grains the cross pairs where they are second, in entry
+//!    order, then walks its own entries in order: a pair inside the chunk is evaluated
+//!    and added to both grains, a cross pair only to its first grain.
 //!
-//! Every grain thus receives the same terms in the same order as in the serial path (wall,
-//! then the pairs where it is second, then its own, each in entry order), whatever the
-//! chunking: the result does not depend on the number of threads.
+//! Every grain thus receives the same terms in the same order (wall, then the pairs where
+//! it is second, then its own, each in entry order), whatever the chunking — one chunk on
+//! one thread, many on several: the result does not depend on the number of threads.
+//! Grains in the engine's spatial order (`order.rs`) make a chunk a compact region, so
+//! that cross pairs are few.
 
-use rayon::prelude::*;
+use std::ops::Range;
 
 use super::neighbours::{Entry, Hist, NeighbourList};
 use crate::contact::{ContactState, PairTable};
 use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_close};
 use crate::math::Vec3;
+
+/// What every pair evaluation of a step reads besides the grains and the pair's history.
+#[derive(Clone, Copy)]
+pub struct Eval<'a> {
+    /// The contact laws of every material pair.
+    pub laws: &'a PairTable,
+    /// Time step (s).
+    pub dt: f64,
+    /// Correct contacts that start or end within the step (`Interactions::correct_edges`).
+    pub correct: bool,
+    /// Book the energy the contacts take (`Interactions::losses`).
+    pub losses: bool,
+}
+
+impl Eval<'_> {
+    /// Count a touching pair `e` (forces `p`, overlap over d `ov`) in `st`.
+    #[inline]
+    fn count(&self, st: &mut StepStats, e: Entry, p: &PairForces, ov: f64) {
+        st.grain_contacts += 1;
+        st.overlap(ov, [e.i, e.j]);
+        if self.correct && self.losses {
+            st.loss.add(&p.loss, self.dt);
+        }
+    }
+}
 
 /// The output of a cross pair (evaluated before the chunks that use it).
 #[derive(Clone, Copy, Debug, Default)]
@@ -40,9 +66,7 @@ pub(super) fn eval_entry(
     e: Entry,
     active: &mut bool,
     state: &mut ContactState,
-    laws: &PairTable,
-    dt: f64,
-    correct: bool,
+    cx: Eval<'_>,
 ) -> Option<(PairForces, f64)> {
     let (i, j) = (e.i as usize, e.j as usize);
     let (d, rsum) = (s.x[j] - s.x[i], s.radius[i] + s.radius[j]);
@@ -50,26 +74,23 @@ pub(super) fn eval_entry(
         ended(active, state);
         return None;
     }
-    eval_close(s, (i, j), d, active, state, laws, dt, correct)
+    eval_close(s, (i, j), d, active, state, cx)
 }
 
 /// [`eval_entry`] for a pair whose centres are closer than the sum of the radii.
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
 fn eval_close(
     s: &GrainState,
     (i, j): (usize, usize),
     d: Vec3,
     active: &mut bool,
     state: &mut ContactState,
-    laws: &PairTable,
-    dt: f64,
-    correct: bool,
+    cx: Eval<'_>,
 ) -> Option<(PairForces, f64)> {
-    match grain_pair_close(s, i, j, d, dt, laws.uses_roll_inertia()) {
+    match grain_pair_close(s, i, j, d, cx.dt, cx.laws.uses_roll_inertia()) {
         Some(c) => {
-            let law = laws.get(s.material[i], s.material[j]);
-            let p = evaluate_pair(&c, law, state, !*active, dt, correct);
+            let law = cx.laws.get(s.material[i], s.material[j]);
+            let p = evaluate_pair(&c, law, state, !*active, cx.dt, cx.correct);
             *active = true;
             Some((p, c.overlap_over_d))
         }
@@ -143,20 +164,6 @@ fn chunk_bounds(own: &[u32], n_chunks: usize) -> Vec<usize> {
     bounds
 }
 
-/// Split `v` into consecutive mutable pieces at the given cut points.
-fn split_at<'a, T>(mut v: &'a mut [T], cuts: &[usize]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(cuts.len());
-    let mut at = 0;
-    for &c in cuts {
-        let (a, b) = v.split_at_mut(c - at);
-        out.push(a);
-        v = b;
-        at = c;
-    }
-    out.push(v);
-    out
-}
-
 /// The chunks of the current list build: grain bounds and the entry and cross-slot cuts.
 pub(super) struct Layout {
     /// Grain ranges `bounds[c]..bounds[c + 1]`.
@@ -202,36 +209,47 @@ pub(super) struct Index<'a> {
     slot: &'a [u32],
 }
 
-/// Step 2 for one chunk: its cross entries `es` (the second grain at or past `g_hi`) into
-/// their outputs `os`, in order.
-#[allow(clippy::too_many_arguments)]
+/// One chunk's share of a step: its entries with their histories, and its grains.
+pub(super) struct Chunk<'a> {
+    /// The entries whose first grain is in the chunk.
+    pub es: &'a [Entry],
+    /// Their histories.
+    pub h: Hist<'a>,
+    /// The chunk's grains (slots).
+    pub g: Range<usize>,
+}
+
+/// The forces, torques and impulses of a chunk's grains.
+pub(super) struct Loads<'a> {
+    /// Force (N).
+    pub f: &'a mut [Vec3],
+    /// Torque (N m).
+    pub t: &'a mut [Vec3],
+    /// Impulse correction (N s).
+    pub imp: &'a mut [Vec3],
+}
+
+/// Step 2 for chunk `c`: its cross entries (the second grain past its grains) into their
+/// outputs `os`, in order.
 pub(super) fn cross_chunk(
-    es: &[Entry],
-    h: Hist<'_>,
+    c: Chunk<'_>,
     os: &mut [CrossOut],
-    g_hi: usize,
     s: &GrainState,
-    laws: &PairTable,
-    dt: f64,
-    (correct, losses): (bool, bool),
+    cx: Eval<'_>,
 ) -> StepStats {
     let mut st = StepStats::default();
     let mut m = 0;
-    for (k, e) in es.iter().enumerate() {
-        if e.j as usize >= g_hi {
+    for (k, e) in c.es.iter().enumerate() {
+        if e.j as usize >= c.g.end {
             let o = &mut os[m];
             m += 1;
-            match eval_entry(s, *e, &mut h.active[k], &mut h.state[k], laws, dt, correct) {
+            match eval_entry(s, *e, &mut c.h.active[k], &mut c.h.state[k], cx) {
                 Some((p, ov)) => {
                     *o = CrossOut {
                         active: true,
                         forces: p,
                     };
-                    st.grain_contacts += 1;
-                    st.overlap(ov, [e.i, e.j]);
-                    if correct && losses {
-                        st.loss.add(&p.loss, dt);
-                    }
+                    cx.count(&mut st, *e, &p, ov);
                 }
                 None => o.active = false,
             }
@@ -240,24 +258,18 @@ pub(super) fn cross_chunk(
     st
 }
 
-/// Step 3 for one chunk, grains `g_lo..g_hi` with forces `fc`, `tc`, `ic` and entries
-/// `es`: the cross pairs of earlier chunks where its grains are second (from `out`), then
-/// its own entries in order.
-#[allow(clippy::too_many_arguments)]
+/// Step 3 for chunk `c` with loads `l`: the cross pairs of earlier chunks where its grains
+/// are second (from `out`), then its own entries in order.
 pub(super) fn gather_chunk(
-    es: &[Entry],
-    h: Hist<'_>,
-    fc: &mut [Vec3],
-    tc: &mut [Vec3],
-    ic: &mut [Vec3],
-    (g_lo, g_hi): (usize, usize),
+    c: Chunk<'_>,
+    l: &mut Loads<'_>,
     idx: Index<'_>,
     out: &[CrossOut],
     s: &GrainState,
-    laws: &PairTable,
-    dt: f64,
-    (correct, losses): (bool, bool),
+    cx: Eval<'_>,
 ) -> StepStats {
+    let (g_lo, g_hi) = (c.g.start, c.g.end);
+    let (fc, tc, ic) = (&mut *l.f, &mut *l.t, &mut *l.imp);
     let e_lo = idx.own[g_lo] as usize;
     let mut st = StepStats::default();
     for g in g_lo..g_hi {
@@ -275,7 +287,8 @@ pub(super) fn gather_chunk(
             }
         }
     }
-    for (k, e) in es.iter().enumerate() {
+    let h = c.h;
+    for (k, e) in c.es.iter().enumerate() {
         let (i, j) = (e.i as usize - g_lo, e.j as usize);
         if j >= g_hi {
             if h.active[k] {
@@ -284,9 +297,7 @@ pub(super) fn gather_chunk(
                 tc[i] += o.torque_i;
                 ic[i] += o.impulse_i;
             }
-        } else if let Some((p, ov)) =
-            eval_entry(s, *e, &mut h.active[k], &mut h.state[k], laws, dt, correct)
-        {
+        } else if let Some((p, ov)) = eval_entry(s, *e, &mut h.active[k], &mut h.state[k], cx) {
             let j = j - g_lo;
             fc[i] += p.force_i;
             fc[j] -= p.force_i;
@@ -294,11 +305,7 @@ pub(super) fn gather_chunk(
             tc[j] += p.torque_j;
             ic[i] += p.impulse_i;
             ic[j] -= p.impulse_i;
-            st.grain_contacts += 1;
-            st.overlap(ov, [e.i, e.j]);
-            if correct && losses {
-                st.loss.add(&p.loss, dt);
-            }
+            cx.count(&mut st, *e, &p, ov);
         }
     }
     st
@@ -355,62 +362,4 @@ pub(super) fn parts(list: &mut NeighbourList) -> ListParts<'_> {
         x_ref,
         skin: *skin,
     }
-}
-
-/// [`Hist`] cut at the entry cut points.
-fn split_hist<'a>(h: Hist<'a>, cuts: &[usize]) -> Vec<Hist<'a>> {
-    split_at(h.active, cuts)
-        .into_iter()
-        .zip(split_at(h.state, cuts))
-        .map(|(active, state)| Hist { active, state })
-        .collect()
-}
-
-/// Pair forces of all listed pairs added onto `f`, `t`, `imp`, which hold the wall terms
-/// already; returns the pair statistics.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn pairs_chunked(
-    list: &mut NeighbourList,
-    s: &GrainState,
-    f: &mut [Vec3],
-    t: &mut [Vec3],
-    imp: &mut [Vec3],
-    laws: &PairTable,
-    dt: f64,
-    flags: (bool, bool),
-    n_chunks: usize,
-) -> StepStats {
-    let lay = Layout::new(list, n_chunks);
-    let bounds = &lay.bounds;
-    let cuts_g: Vec<usize> = bounds[1..bounds.len() - 1].to_vec();
-    let ListParts {
-        entries,
-        hist: mut h,
-        out,
-        idx,
-        slot_cuts: cuts_o,
-        ..
-    } = parts(list);
-    let es_of = |c: usize| &entries[lay.entries(c, entries.len())];
-    // 2. cross pairs into their outputs
-    let cross_stats = split_hist(h.reborrow(), &lay.cuts_e)
-        .into_par_iter()
-        .zip(split_at(out, cuts_o).into_par_iter())
-        .enumerate()
-        .map(|(c, (hc, os))| cross_chunk(es_of(c), hc, os, bounds[c + 1], s, laws, dt, flags))
-        .reduce(StepStats::default, StepStats::merge);
-    // 3. each chunk: cross pairs where its grains are second, then its own entries
-    let out: &[CrossOut] = out;
-    let chunk_stats = split_hist(h, &lay.cuts_e)
-        .into_par_iter()
-        .zip(split_at(f, &cuts_g).into_par_iter())
-        .zip(split_at(t, &cuts_g).into_par_iter())
-        .zip(split_at(imp, &cuts_g).into_par_iter())
-        .enumerate()
-        .map(|(c, (((hc, fc), tc), ic))| {
-            let g = (bounds[c], bounds[c + 1]);
-            gather_chunk(es_of(c), hc, fc, tc, ic, g, idx, out, s, laws, dt, flags)
-        })
-        .reduce(StepStats::default, StepStats::merge);
-    cross_stats.merge(chunk_stats)
 }

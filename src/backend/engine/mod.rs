@@ -1,5 +1,5 @@
 //! The soft-sphere force loop both backends share: a Verlet list of grain pairs with their
-//! histories, each grain's wall contacts, and the rayon-parallel evaluation.
+//! histories, each grain's wall contacts, and their evaluation on a team of threads.
 //!
 //! A backend is this engine with a [`Search`]: the part that finds which grains may touch
 //! which (the reference kernel's linked cells, or Rapier's BVH broad phase) and which
@@ -7,14 +7,19 @@
 //! rebuild rule, the contact laws, the summation order) is this one code, so comparing
 //! the backends isolates contact detection.
 //!
-//! The force loop runs on rayon: each listed pair is evaluated independently into its own
-//! entry (which also holds its history), each grain's wall contacts into its own slot, and
-//! each grain then sums its entries in a fixed order. No floating-point sum depends on how
-//! the work was split, so results are bit-identical for any number of threads.
+//! Each listed pair is evaluated into its own entry (which also holds its history), each
+//! grain's wall contacts into its own slot, and each grain sums its terms in a fixed order
+//! (`chunked.rs`). No floating-point sum depends on how the work was split, so results are
+//! bit-identical for any number of threads.
 //!
-//! On several threads, whole runs of steps (`Backend::advance`) go to a team
-//! (`team.rs`, `team_step.rs`): the threads enter the work once and wait for each other at
-//! spinning barriers between the phases of each step, instead of one rayon region per loop.
+//! The engine keeps its grains in its own slots, along a space-filling curve
+//! (`order.rs`): neighbours in space are near in memory, and a chunk of slots is a compact
+//! region, however the scenario listed the grains.
+//!
+//! There is one step, on a team (`team.rs`, `team_step.rs`): the threads enter the work
+//! once for a run of steps and wait for each other at spinning barriers between the
+//! phases of each step; one thread is a team of one. A force evaluation alone
+//! ([`Backend::compute_forces`]) is the same phases without the drift and the kicks.
 
 mod chunked;
 mod moving;
@@ -33,18 +38,15 @@ pub use walls::{EngineWall, WallGeom, WallSlot, engine_walls};
 
 use std::sync::Arc;
 
-use rayon::prelude::*;
-
 use crate::backend::Backend;
 use crate::contact::ContactState;
-use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::{Ledger, LossSum};
-use crate::dynamics::{GrainForces, GrainState, Interactions, StepStats, VelocityVerlet};
+use crate::dynamics::{GrainState, Interactions, VelocityVerlet};
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::model::Pose;
-use order::{Order, sort_due};
-use walls::{Scratch, WallPass, poses_at};
+use order::Order;
+use walls::poses_at;
 
 /// How a backend finds candidate contacts.
 pub trait Search: Send + Sync {
@@ -119,13 +121,9 @@ pub struct Engine<S: Search> {
     search: S,
     list: NeighbourList,
     walls: Vec<EngineWall>,
-    /// The walls' poses at the last serial evaluation (empty when none moves).
-    poses: Vec<Pose>,
     near: NearWalls,
     pool: Arc<rayon::ThreadPool>,
     step: u64,
-    scratch: Scratch,
-    wall_out: Vec<(GrainForces, StepStats)>,
     /// Energy the contacts took since the start of the run.
     loss: LossSum,
     /// Which grain is in which of the engine's slots (`order.rs`): the engine takes the
@@ -144,7 +142,6 @@ impl<S: Search> Engine<S> {
             search,
             list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
             walls: engine_walls(model),
-            poses: Vec::new(),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
             pool: Arc::new(pool.build().unwrap_or_else(|_| {
@@ -154,8 +151,6 @@ impl<S: Search> Engine<S> {
                     .expect("one thread")
             })),
             step: 0,
-            scratch: Scratch::default(),
-            wall_out: Vec::new(),
             loss: LossSum::default(),
             order: Order::new(model),
         }
@@ -187,18 +182,9 @@ impl<S: Search> Backend for Engine<S> {
     }
 
     fn compute_forces(&mut self, s: &mut GrainState, ia: &mut Interactions) {
-        self.step += 1;
         self.enter(s);
-        if sort_due(self.step) {
-            self.resort(s);
-        }
-        if self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS {
-            self.forces_serial(s, ia);
-        } else {
-            self.forces_parallel(s, ia);
-        }
+        self.evaluate(s, ia);
         self.leave(s);
-        ia.stats = self.order.stats_to_ids(ia.stats);
     }
 
     fn wall_features(&self, i: usize) -> Vec<(u32, u32)> {
@@ -299,150 +285,6 @@ impl<S: Search> Engine<S> {
         self.search.reorder(&from, &to);
         self.order.set(&next);
     }
-
-    fn wall_pass<'a>(&'a self, ia: &'a Interactions, time: f64) -> WallPass<'a, S> {
-        WallPass {
-            walls: &self.walls,
-            poses: &self.poses,
-            time,
-            search: &self.search,
-            wall_material: &ia.wall_material,
-            laws: &ia.laws,
-            dt: ia.dt,
-            correct: ia.correct_edges,
-            step: self.step,
-        }
-    }
-
-    /// One thread: each pair's forces are added to both grains as it is evaluated. For
-    /// every grain this adds the same terms in the same order as the parallel gather
-    /// (its wall force, then the pairs where it is second, then its own), so the results
-    /// are bit-identical; it only saves the per-pair output array and the second pass.
-    fn forces_serial(&mut self, s: &mut GrainState, ia: &mut Interactions) {
-        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
-        refresh(
-            &mut self.list,
-            &mut self.near,
-            &self.walls,
-            &mut self.search,
-            s,
-            false,
-        );
-        poses_at(&self.walls, s.time, &mut self.poses);
-        zero(&mut s.f);
-        zero(&mut s.t);
-        zero(&mut s.impulse);
-        let mut stats = StepStats::default();
-        let mut near = std::mem::take(&mut self.near);
-        let mut scratch = std::mem::take(&mut self.scratch);
-        {
-            let pass = self.wall_pass(ia, s.time);
-            for k in 0..near.grains.len() {
-                let i = near.grains[k] as usize;
-                let (walls, slots, loads) = near.parts(k);
-                let (g, st) = pass.grain(s, i, walls, slots, loads, &mut scratch);
-                s.f[i] = g.force;
-                s.t[i] = g.torque;
-                s.impulse[i] = g.impulse;
-                stats = stats.merge(st);
-            }
-        }
-        self.near = near;
-        self.scratch = scratch;
-        let list = &mut self.list;
-        let hist = list.active.iter_mut().zip(list.states.iter_mut());
-        for (e, (active, state)) in list.entries.iter().zip(hist) {
-            if let Some((p, o)) = chunked::eval_entry(s, *e, active, state, laws, dt, correct) {
-                let (i, j) = (e.i as usize, e.j as usize);
-                s.f[i] += p.force_i;
-                s.f[j] -= p.force_i;
-                s.t[i] += p.torque_i;
-                s.t[j] += p.torque_j;
-                s.impulse[i] += p.impulse_i;
-                s.impulse[j] -= p.impulse_i;
-                stats.grain_contacts += 1;
-                stats.overlap(o, [e.i, e.j]);
-                if correct && ia.losses {
-                    stats.loss.add(&p.loss, dt);
-                }
-            }
-        }
-        self.loss = self.loss.merge(stats.loss);
-        ia.stats = stats;
-    }
-
-    /// Several threads: walls per grain, then the pairs in grain chunks (`chunked.rs`);
-    /// bit-identical to [`Self::forces_serial`].
-    fn forces_parallel(&mut self, s: &mut GrainState, ia: &mut Interactions) {
-        let (dt, correct, laws, losses) = (ia.dt, ia.correct_edges, &ia.laws, ia.losses);
-        let n_chunks = 4 * self.threads();
-        let Engine {
-            search,
-            list,
-            walls,
-            poses,
-            near,
-            pool,
-            step,
-            wall_out,
-            ..
-        } = self;
-        let stats = pool.install(|| {
-            refresh(list, near, walls, search, s, true);
-            poses_at(walls, s.time, poses);
-            let pass = WallPass {
-                walls,
-                poses,
-                time: s.time,
-                search,
-                wall_material: &ia.wall_material,
-                laws,
-                dt,
-                correct,
-                step: *step,
-            };
-            near.par_eval(&pass, s, wall_out);
-            let mut f = std::mem::take(&mut s.f);
-            let mut t = std::mem::take(&mut s.t);
-            let mut imp = std::mem::take(&mut s.impulse);
-            // one parallel region for the three (each region costs a wake-up of the others)
-            f.par_iter_mut()
-                .zip(t.par_iter_mut())
-                .zip(imp.par_iter_mut())
-                .with_min_len(4096)
-                .for_each(|((a, b), c)| {
-                    *a = Vec3::ZERO;
-                    *b = Vec3::ZERO;
-                    *c = Vec3::ZERO;
-                });
-            let mut wall_stats = StepStats::default();
-            for (&i, (g, w)) in near.grains.iter().zip(wall_out.iter()) {
-                let i = i as usize;
-                f[i] = g.force;
-                t[i] = g.torque;
-                imp[i] = g.impulse;
-                wall_stats = wall_stats.merge(*w);
-            }
-            let st: &GrainState = s;
-            let pair_stats = chunked::pairs_chunked(
-                list,
-                st,
-                &mut f,
-                &mut t,
-                &mut imp,
-                laws,
-                dt,
-                (correct, losses),
-                n_chunks,
-            );
-            s.f = f;
-            s.t = t;
-            s.impulse = imp;
-            wall_stats.merge(pair_stats)
-        });
-        self.loss = self.loss.merge(stats.loss);
-        ia.stats = stats;
-    }
 }
 
 /// Rebuild the list and the near walls if some grain or wall moved half the skin (the
@@ -476,8 +318,4 @@ fn rebuild<S: Search>(
     }
     list.rebuild(s, search);
     near.rebuild(walls, &poses, search, s, list.skin, time);
-}
-
-fn zero(v: &mut [Vec3]) {
-    v.iter_mut().for_each(|x| *x = Vec3::ZERO);
 }

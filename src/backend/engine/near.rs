@@ -4,9 +4,9 @@
 use rayon::prelude::*;
 
 use super::Search;
-use super::walls::{EngineWall, Scratch, WallGeom, WallPass, WallSlot, pose_of, walls_moved};
+use super::walls::{EngineWall, WallGeom, WallSlot, pose_of, walls_moved};
+use crate::dynamics::GrainState;
 use crate::dynamics::ledger::WallLoad;
-use crate::dynamics::{GrainForces, GrainState, StepStats};
 use crate::geometry::mesh::TriMeshData;
 use crate::geometry::triangle::closest_point;
 use crate::math::Vec3;
@@ -239,34 +239,6 @@ impl NearWalls {
         }
     }
 
-    /// Wall contacts of every near grain into `out` (by position in `grains`), on the
-    /// current rayon pool.
-    pub fn par_eval<S: Search>(
-        &mut self,
-        pass: &WallPass<'_, S>,
-        s: &GrainState,
-        out: &mut Vec<(GrainForces, StepStats)>,
-    ) {
-        let (grains, start, walls) = (&self.grains, &self.start, &self.walls);
-        let (tri_start, tris) = (&self.tri_start, &self.tris);
-        let loads = split_by(&mut self.loads, start);
-        self.slots
-            .par_iter_mut()
-            .zip(loads)
-            .enumerate()
-            .with_min_len(64)
-            .map_init(Scratch::default, |scr, (k, (sl, ld))| {
-                let (a, b) = (start[k] as usize, start[k + 1] as usize);
-                let near = Entries {
-                    walls: &walls[a..b],
-                    tri_start: &tri_start[a..=b],
-                    tris,
-                };
-                pass.grain(s, grains[k] as usize, near, sl, ld, scr)
-            })
-            .collect_into_vec(out);
-    }
-
     /// Each near grain with its wall-contact histories (a checkpoint's part).
     pub fn histories(&self) -> Vec<(u32, Vec<WallSlot>)> {
         let slots = self.grains.iter().zip(&self.slots);
@@ -294,17 +266,6 @@ impl NearWalls {
             Err(_) => Vec::new(),
         }
     }
-}
-
-/// `v` cut at `start` (`start[k]..start[k+1]` for every k).
-fn split_by<'a, T>(mut v: &'a mut [T], start: &[u32]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(start.len().saturating_sub(1));
-    for w in start.windows(2) {
-        let (a, b) = std::mem::take(&mut v).split_at_mut((w[1] - w[0]) as usize);
-        out.push(a);
-        v = b;
-    }
-    out
 }
 
 /// The triangles of `tris` (of `mesh`) that come within `reach` of `c` (a search offers

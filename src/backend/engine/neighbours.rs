@@ -43,16 +43,6 @@ pub struct Hist<'a> {
     pub state: &'a mut [ContactState],
 }
 
-impl Hist<'_> {
-    /// A shorter-lived copy of the view.
-    pub fn reborrow(&mut self) -> Hist<'_> {
-        Hist {
-            active: self.active,
-            state: self.state,
-        }
-    }
-}
-
 /// The neighbour list.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {

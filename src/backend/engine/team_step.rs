@@ -24,13 +24,13 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::chunked::{Layout, ListParts, cross_chunk, gather_chunk, parts};
+use super::chunked::{Chunk, Eval, Layout, ListParts, Loads, cross_chunk, gather_chunk, parts};
 use super::near::Entries;
 use super::neighbours::Hist;
 use super::order::sort_due;
 use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass, poses_at, walls_moved};
-use super::{Engine, Search, rebuild};
+use super::{Engine, Search, rebuild, refresh};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::LossSum;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
@@ -38,6 +38,21 @@ use crate::math::Vec3;
 
 /// A stop test on each step's statistics.
 pub type StopTest<'a> = &'a (dyn Fn(&StepStats) -> bool + Sync);
+
+/// A run of steps as the team takes it.
+#[derive(Clone, Copy)]
+struct Steps<'a> {
+    integ: &'a VelocityVerlet,
+    /// At most this many force evaluations.
+    max: u64,
+    /// Start with a drift (else with the force evaluation of positions already drifted).
+    drift_first: bool,
+    /// End with the final kick (without: forces only).
+    kick_last: bool,
+    stop: Option<StopTest<'a>>,
+    /// The time of the positions of the first evaluation (s).
+    t_first: f64,
+}
 
 /// How a run of steps ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,7 +94,15 @@ impl<S: Search> Engine<S> {
         let mut taken = 0;
         let mut drift = true;
         while taken < n {
-            let (steps, end, stats, loss) = self.segment(s, ia, integ, n - taken, drift, stop);
+            let run = Steps {
+                integ,
+                max: n - taken,
+                drift_first: drift,
+                kick_last: true,
+                stop,
+                t_first: (s.step + 1) as f64 * integ.dt,
+            };
+            let (steps, end, stats, loss) = self.segment(s, ia, &run);
             self.loss = self.loss.merge(loss);
             taken += steps;
             s.step += steps;
@@ -111,16 +134,63 @@ impl<S: Search> Engine<S> {
         taken
     }
 
+    /// One force evaluation at the positions of `s` (in slots; of time `s.time`), by the
+    /// same team and phases as the steps, without their drift and kicks: what
+    /// `Backend::compute_forces` does.
+    pub(super) fn evaluate(&mut self, s: &mut GrainState, ia: &mut Interactions) {
+        if sort_due(self.step + 1) {
+            self.resort(s);
+        }
+        let parallel = self.threads() > 1 && s.len() >= PARALLEL_MIN_GRAINS;
+        let Engine {
+            search,
+            list,
+            walls,
+            near,
+            pool,
+            ..
+        } = self;
+        if parallel {
+            pool.install(|| refresh(list, near, walls, search, s, true));
+        } else {
+            refresh(list, near, walls, search, s, false);
+        }
+        // no drift or kick is taken: the integrator gives only the time step
+        let integ = VelocityVerlet {
+            dt: ia.dt,
+            gravity: Vec3::ZERO,
+            track_orientation: false,
+            rotation: false,
+        };
+        let run = Steps {
+            integ: &integ,
+            max: 1,
+            drift_first: false,
+            kick_last: false,
+            stop: None,
+            t_first: s.time,
+        };
+        let (_, _, stats, loss) = self.segment(s, ia, &run);
+        self.step += 1;
+        self.loss = self.loss.merge(loss);
+        ia.stats = self.order.stats_to_ids(stats);
+    }
+
     /// One run of steps without a rebuild.
     fn segment(
         &mut self,
         s: &mut GrainState,
         ia: &Interactions,
-        integ: &VelocityVerlet,
-        max_steps: u64,
-        drift_first: bool,
-        stop: Option<StopTest<'_>>,
+        run: &Steps<'_>,
     ) -> (u64, End, StepStats, LossSum) {
+        let Steps {
+            integ,
+            max: max_steps,
+            drift_first,
+            kick_last,
+            stop,
+            t_first,
+        } = *run;
         // a team of one walks the list as one chunk: no cross pairs, as the serial path
         let solo = self.threads() == 1 || s.len() < PARALLEL_MIN_GRAINS;
         let n_chunks = if solo {
@@ -130,7 +200,6 @@ impl<S: Search> Engine<S> {
         };
         let lay = Layout::new(&mut self.list, n_chunks);
         let Engine {
-            search,
             list,
             walls,
             near,
@@ -141,7 +210,13 @@ impl<S: Search> Engine<S> {
         // the state's step count at the start: the positions evaluated after `k` steps
         // of this run are those of step s.step + k + 1
         let (step0, skin_now) = (s.step, list.skin);
-        let time_of = |k: u64| (step0 + k + 1) as f64 * integ.dt;
+        let time_of = |k: u64| {
+            if k == 0 {
+                t_first
+            } else {
+                (step0 + k + 1) as f64 * integ.dt
+            }
+        };
         let any_moving = walls.iter().any(|w| w.moving.is_some());
         let ListParts {
             entries,
@@ -175,8 +250,12 @@ impl<S: Search> Engine<S> {
         let (near_tri_start, near_tris) = (near.tri_start, near.tris);
         let near_slots = Parts::new(near.slots);
         let near_loads = Parts::new(near.loads);
-        let (dt, correct, laws) = (ia.dt, ia.correct_edges, &ia.laws);
-        let flags = (correct, ia.losses);
+        let cx = Eval {
+            laws: &ia.laws,
+            dt: ia.dt,
+            correct: ia.correct_edges,
+            losses: ia.losses,
+        };
         let base_step = *base_step;
         let n = s.len();
         let mut f = std::mem::take(&mut s.f);
@@ -263,7 +342,7 @@ impl<S: Search> Engine<S> {
         };
         // 2. zero grains `r` and add their wall contacts
         let wall_block =
-            |r: Range<usize>, st: &GrainState, pass: &WallPass<'_, S>, scr: &mut Scratch| {
+            |r: Range<usize>, st: &GrainState, pass: &WallPass<'_>, scr: &mut Scratch| {
                 let k_lo = near_grains.partition_point(|&g| (g as usize) < r.start);
                 let k_hi = near_grains.partition_point(|&g| (g as usize) < r.end);
                 // SAFETY: a claimed block of grains and its near grains
@@ -375,11 +454,8 @@ impl<S: Search> Engine<S> {
                         walls,
                         poses: &poses,
                         time,
-                        search: &*search,
                         wall_material: &ia.wall_material,
-                        laws,
-                        dt,
-                        correct,
+                        eval: cx,
                         step: base_step + steps + 1,
                     };
                     // 2. and 3.: the wall pass writes grains' forces and the cross pairs
@@ -391,8 +467,12 @@ impl<S: Search> Engine<S> {
                         let r = lay.entries(c, n_entries);
                         // SAFETY: a chunk's cross outputs, claimed once
                         let os = unsafe { out.get(out_range(c)) };
-                        let (es, h, g_hi) = (&entries[r.clone()], hist(r), lay.bounds[c + 1]);
-                        mine = mine.merge(cross_chunk(es, h, os, g_hi, st, laws, dt, flags));
+                        let chunk = Chunk {
+                            es: &entries[r.clone()],
+                            h: hist(r),
+                            g: lay.bounds[c]..lay.bounds[c + 1],
+                        };
+                        mine = mine.merge(cross_chunk(chunk, os, st, cx));
                     }
                     m.barrier.wait();
                     // 4. gather the claimed chunks
@@ -401,14 +481,17 @@ impl<S: Search> Engine<S> {
                     while let Some(c) = gathers.take() {
                         let g = lay.bounds[c]..lay.bounds[c + 1];
                         // SAFETY: a chunk's grains, claimed once
-                        let (fc, tc, ic) =
+                        let (f, t, imp) =
                             unsafe { (fp.get(g.clone()), tp.get(g.clone()), ip.get(g.clone())) };
                         let r = lay.entries(c, n_entries);
-                        let (es, h, gs) = (&entries[r.clone()], hist(r), (g.start, g.end));
-                        mine = mine.merge(gather_chunk(
-                            es, h, fc, tc, ic, gs, idx, outs, st, laws, dt, flags,
-                        ));
-                        bad |= stop.is_some() && not_finite(g, st, fc, tc, ic);
+                        let chunk = Chunk {
+                            es: &entries[r.clone()],
+                            h: hist(r),
+                            g: g.clone(),
+                        };
+                        let mut loads = Loads { f, t, imp };
+                        mine = mine.merge(gather_chunk(chunk, &mut loads, idx, outs, st, cx));
+                        bad |= stop.is_some() && not_finite(g, st, loads.f, loads.t, loads.imp);
                     }
                 }
                 let p = m.barrier.pool(Pooled {
@@ -418,7 +501,7 @@ impl<S: Search> Engine<S> {
                 steps += 1;
                 loss = loss.merge(p.stats.loss);
                 if steps == max_steps || p.flag || stop.is_some_and(|test| test(&p.stats)) {
-                    while let Some(b) = kicks.take() {
+                    while kick_last && let Some(b) = kicks.take() {
                         kick_block(block(b));
                     }
                     return (steps, End::Done, p.stats, loss);

@@ -4,10 +4,10 @@
 
 use std::sync::Arc;
 
-use super::Search;
+use super::chunked::Eval;
 use super::moving::{Moving, wall_velocity};
 use super::near::Entries;
-use crate::contact::{ContactState, PairTable};
+use crate::contact::ContactState;
 use crate::dynamics::interact::WALL;
 use crate::dynamics::ledger::{WallFrame, WallLoad};
 use crate::dynamics::{
@@ -139,29 +139,35 @@ pub struct Scratch {
     nbrs: Vec<u32>,
 }
 
+/// One contact of a grain with a wall, in world terms.
+struct Touch<'a> {
+    /// The wall.
+    wall: usize,
+    /// Its feature, normal and overlap.
+    contact: AnalyticContact,
+    /// The wall's velocity at the contact point (m/s).
+    velocity: Vec3,
+    /// A mesh contact's neighbouring triangles (its history may come from one of them).
+    neighbours: &'a [u32],
+}
+
 /// Settings of a wall evaluation.
-pub struct WallPass<'a, S> {
+pub struct WallPass<'a> {
     /// Walls.
     pub walls: &'a [EngineWall],
     /// Each wall's pose at `time` (from [`poses_at`]; empty when no wall moves).
     pub poses: &'a [Pose],
     /// The time of the positions evaluated (s).
     pub time: f64,
-    /// The search that gives a mesh's candidate triangles.
-    pub search: &'a S,
     /// Wall materials.
     pub wall_material: &'a [u16],
-    /// Laws.
-    pub laws: &'a PairTable,
-    /// Time step (s).
-    pub dt: f64,
-    /// Edge-impulse correction on.
-    pub correct: bool,
+    /// Laws, time step and what to compute.
+    pub eval: Eval<'a>,
     /// Evaluation counter (for the slots' liveness).
     pub step: u64,
 }
 
-impl<S: Search> WallPass<'_, S> {
+impl WallPass<'_> {
     /// All wall contacts of grain `i`; updates its slots and drops the ended ones.
     pub fn grain(
         &self,
@@ -210,8 +216,14 @@ impl<S: Search> WallPass<'_, S> {
             match &wall.geom {
                 WallGeom::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(x, r, *point, *normal) {
-                        let (pc, v) = world(&pc, Vec3::ZERO);
-                        self.one(s, i, w, &pc, v, &[], slots, &mut out);
+                        let (contact, velocity) = world(&pc, Vec3::ZERO);
+                        let t = Touch {
+                            wall: w,
+                            contact,
+                            velocity,
+                            neighbours: &[],
+                        };
+                        self.one(s, i, t, slots, &mut out);
                     }
                 }
                 WallGeom::Cylinder(cyl) => {
@@ -219,8 +231,14 @@ impl<S: Search> WallPass<'_, S> {
                     cyl.at(self.time).contacts(x, r, &mut scr.analytic);
                     for pc in &scr.analytic {
                         let spin = cyl.velocity_at(x + (r - pc.overlap) * pc.normal);
-                        let (pc, v) = world(pc, spin);
-                        self.one(s, i, w, &pc, v, &[], slots, &mut out);
+                        let (contact, velocity) = world(pc, spin);
+                        let t = Touch {
+                            wall: w,
+                            contact,
+                            velocity,
+                            neighbours: &[],
+                        };
+                        self.one(s, i, t, slots, &mut out);
                     }
                 }
                 WallGeom::Mesh { mesh, topo } => {
@@ -237,8 +255,14 @@ impl<S: Search> WallPass<'_, S> {
                             normal: -mc.normal,
                             overlap: mc.overlap,
                         };
-                        let (pc, v) = world(&own, Vec3::ZERO);
-                        self.one(s, i, w, &pc, v, &scr.nbrs, slots, &mut out);
+                        let (contact, velocity) = world(&own, Vec3::ZERO);
+                        let t = Touch {
+                            wall: w,
+                            contact,
+                            velocity,
+                            neighbours: &scr.nbrs,
+                        };
+                        self.one(s, i, t, slots, &mut out);
                     }
                 }
             }
@@ -247,18 +271,22 @@ impl<S: Search> WallPass<'_, S> {
         (acc, stats)
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Grain `i`'s contact `t`: its history found (or begun) in `slots`, its forces
+    /// added to `out`.
     fn one(
         &self,
         s: &GrainState,
         i: usize,
-        w: usize,
-        pc: &AnalyticContact,
-        wall_velocity: Vec3,
-        neighbours: &[u32],
+        t: Touch<'_>,
         slots: &mut Vec<WallSlot>,
         out: &mut Out<'_>,
     ) {
+        let Touch {
+            wall: w,
+            contact: pc,
+            velocity: wall_velocity,
+            neighbours,
+        } = t;
         let (wall, sub) = (w as u32, pc.feature);
         let mut idx = slots.iter().position(|sl| sl.wall == wall && sl.sub == sub);
         let mut new = idx.is_none();
@@ -293,9 +321,10 @@ impl<S: Search> WallPass<'_, S> {
             wall_velocity,
             wall_spin: out.frame.spin,
         };
-        let pair = wall_contact(s, i, &wc, self.dt);
-        let law = self.laws.get(s.material[i], self.wall_material[w]);
-        let g = evaluate_wall(&pair, law, &mut slots[k].state, new, self.dt, self.correct);
+        let (dt, correct) = (self.eval.dt, self.eval.correct);
+        let pair = wall_contact(s, i, &wc, dt);
+        let law = self.eval.laws.get(s.material[i], self.wall_material[w]);
+        let g = evaluate_wall(&pair, law, &mut slots[k].state, new, dt, correct);
         out.acc.force += g.force;
         out.acc.torque += g.torque;
         out.acc.impulse += g.impulse;
@@ -303,11 +332,10 @@ impl<S: Search> WallPass<'_, S> {
         out.stats
             .overlap(pc.overlap / (2.0 * r_of(s, i)), [i as u32, WALL]);
         // the initial evaluation (no edge correction) is not integrated across a step
-        if self.correct {
-            out.stats.loss.add(&g.loss, self.dt);
+        if correct {
+            out.stats.loss.add(&g.loss, dt);
             let parts = (g.force, g.torque, g.impulse);
-            out.load
-                .add(s.x[i], pair.arm, &wc, out.frame, parts, self.dt);
+            out.load.add(s.x[i], pair.arm, &wc, out.frame, parts, dt);
         }
     }
 }

@@ -271,9 +271,14 @@ impl<S: Search> Engine<S> {
     }
 
     /// Put the grains of `work` in the spatial order of their positions, with every
-    /// history and the search; the list and the near walls are stale until rebuilt.
-    fn resort(&mut self, work: &mut GrainState) {
+    /// history and the search; then the list and the near walls are stale until rebuilt.
+    /// Returns false, and changes nothing, where the order is already that one (a bed at
+    /// rest).
+    fn resort(&mut self, work: &mut GrainState) -> bool {
         let next = self.order.spatial(work);
+        if next == self.order.id_of {
+            return false;
+        }
         let (from, to) = self.order.moves_to(&next);
         work.reorder(&from, &to);
         self.list
@@ -284,6 +289,7 @@ impl<S: Search> Engine<S> {
         self.near.set_wall_loads(loads);
         self.search.reorder(&from, &to);
         self.order.set(&next);
+        true
     }
 }
 

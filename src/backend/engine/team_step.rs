@@ -5,8 +5,9 @@
 //! Each step, every member, on the work it claims (blocks of grains, chunks of pairs):
 //! 1. drifts grains (`VelocityVerlet::drift`, `drift_spin`) and notes whether one has
 //!    moved more than half the skin; if any has, the run of steps ends there and the
-//!    caller rebuilds the list (on the pool, as the per-step path does), then starts a
-//!    new run at the force evaluation;
+//!    caller rebuilds the list (on the pool), then starts a new run at the force
+//!    evaluation; the run also ends before an evaluation that starts with a sort
+//!    (`order::sort_due`), and the caller rebuilds only if the sort moved grains;
 //! 2. zeroes grains' forces and evaluates their wall contacts, and
 //! 3. evaluates the cross pairs of chunks (`chunked::cross_chunk`): no barrier between
 //!    the two, which write different arrays;
@@ -61,6 +62,9 @@ enum End {
     Done,
     /// A grain moved past half the skin after a drift: rebuild, then evaluate the forces.
     Rebuild,
+    /// The next evaluation starts with a sort (`order::sort_due`), and nothing else asks
+    /// for a rebuild: sort, rebuild if the order changed, then evaluate the forces.
+    Sort,
 }
 
 /// The grain state, shared by the members (see the safety notes where it is read).
@@ -114,10 +118,12 @@ impl<S: Search> Engine<S> {
             if end == End::Done {
                 break;
             }
+            drift = false;
             // the run ended after a drift: the positions are those of the next step,
             // the next evaluation's (which may start with a sort)
-            if sort_due(self.step + 1) {
-                self.resort(s);
+            let sorted = sort_due(self.step + 1) && self.resort(s);
+            if end == End::Sort && !sorted {
+                continue;
             }
             let Engine {
                 search,
@@ -129,7 +135,6 @@ impl<S: Search> Engine<S> {
             } = self;
             let time = (s.step + 1) as f64 * integ.dt;
             pool.install(|| rebuild(list, near, walls, search, s, time));
-            drift = false;
         }
         taken
     }
@@ -437,8 +442,11 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                if p.flag || sort_due(base_step + 1) || (any_moving && near_ref(time_of(0))) {
+                if p.flag || (any_moving && near_ref(time_of(0))) {
                     return (0, End::Rebuild, StepStats::default(), LossSum::default());
+                }
+                if sort_due(base_step + 1) {
+                    return (0, End::Sort, StepStats::default(), LossSum::default());
                 }
             }
             loop {
@@ -515,9 +523,11 @@ impl<S: Search> Engine<S> {
                     flag: moved,
                     ..Default::default()
                 });
-                let sort = sort_due(base_step + steps + 1);
-                if q.flag || sort || (any_moving && near_ref(time_of(steps))) {
+                if q.flag || (any_moving && near_ref(time_of(steps))) {
                     return (steps, End::Rebuild, p.stats, loss);
+                }
+                if sort_due(base_step + steps + 1) {
+                    return (steps, End::Sort, p.stats, loss);
                 }
             }
         };

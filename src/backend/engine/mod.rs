@@ -96,7 +96,8 @@ pub struct Histories {
     pub walls: Vec<(u32, Vec<WallSlot>)>,
     /// The energy ledger so far.
     pub ledger: Ledger,
-    /// The grain id in each of the engine's slots (`order.rs`; empty: ids in order).
+    /// The grain id in each of the engine's slots (`order.rs`; empty where none was
+    /// kept: the engine then keeps the order it has).
     #[serde(default)]
     pub order: Vec<u32>,
 }

@@ -214,18 +214,6 @@ impl NearWalls {
         self.loads.iter_mut().for_each(|l| *l = WallLoad::default());
     }
 
-    /// The walls near the `k`-th near grain and its histories.
-    #[inline]
-    pub fn parts(&mut self, k: usize) -> (Entries<'_>, &mut Vec<WallSlot>, &mut [WallLoad]) {
-        let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
-        let e = Entries {
-            walls: &self.walls[a..b],
-            tri_start: &self.tri_start[a..=b],
-            tris: &self.tris,
-        };
-        (e, &mut self.slots[k], &mut self.loads[a..b])
-    }
-
     /// Its parts, for a team evaluation.
     pub fn split(&mut self) -> NearParts<'_> {
         NearParts {

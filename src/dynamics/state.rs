@@ -24,7 +24,7 @@ pub struct Particles {
 /// During the force evaluation of a step `v`/`w` hold the half-step velocities
 /// v(n+½) and `v_pred`/`w_pred` the predicted end-of-step velocities (see
 /// [`super::VelocityVerlet`]); between steps `v`/`w` are the velocities at the step.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct GrainState {
     /// Time (s).
     pub time: f64,

@@ -229,15 +229,7 @@ impl<S: Search> Backend for Engine<S> {
         // a build at the saved positions carries them over: which pairs and walls are
         // listed beyond the touching ones changes no force, so the build need not happen
         // where the stopped run had its last one
-        let Engine {
-            search,
-            list,
-            walls,
-            near,
-            pool,
-            ..
-        } = self;
-        pool.install(|| rebuild(list, near, walls, search, &work, s.time));
+        self.rebuild_on_pool(&work, s.time);
     }
 
     fn advance(
@@ -263,12 +255,16 @@ impl<S: Search> Backend for Engine<S> {
 impl<S: Search> Engine<S> {
     /// The caller's grains `s`, by id, put in this engine's slots.
     fn enter(&self, s: &mut GrainState) {
-        s.reorder(&self.order.id_of, &self.order.slot_of);
+        if !self.order.is_identity() {
+            s.reorder(&self.order.id_of, &self.order.slot_of);
+        }
     }
 
     /// The grains `s`, in this engine's slots, put back by id.
     fn leave(&self, s: &mut GrainState) {
-        s.reorder(&self.order.slot_of, &self.order.id_of);
+        if !self.order.is_identity() {
+            s.reorder(&self.order.slot_of, &self.order.id_of);
+        }
     }
 
     /// Put the grains of `work` in the spatial order of their positions, with every
@@ -294,35 +290,34 @@ impl<S: Search> Engine<S> {
     }
 }
 
-/// Rebuild the list and the near walls if some grain or wall moved half the skin (the
-/// positions are those of `s.time`).
-fn refresh<S: Search>(
-    list: &mut NeighbourList,
-    near: &mut NearWalls,
-    walls: &[EngineWall],
-    search: &mut S,
-    s: &GrainState,
-    parallel: bool,
-) {
-    if list.stale(s, parallel) || near.walls_moved(walls, s.time, list.skin) {
-        rebuild(list, near, walls, search, s, s.time);
+impl<S: Search> Engine<S> {
+    /// Rebuild the list and the near walls if some grain or wall moved half the skin (the
+    /// positions `s` are those of `s.time`; the staleness test on the current pool if
+    /// `parallel`).
+    fn refresh(&mut self, s: &GrainState, parallel: bool) {
+        if self.list.stale(s, parallel)
+            || self.near.walls_moved(&self.walls, s.time, self.list.skin)
+        {
+            self.rebuild(s, s.time);
+        }
     }
-}
 
-/// Rebuild the list and the near walls at the current positions, of time `time` (s).
-fn rebuild<S: Search>(
-    list: &mut NeighbourList,
-    near: &mut NearWalls,
-    walls: &[EngineWall],
-    search: &mut S,
-    s: &GrainState,
-    time: f64,
-) {
-    let mut poses = Vec::new();
-    poses_at(walls, time, &mut poses);
-    if !poses.is_empty() {
-        search.place_walls(&poses);
+    /// Rebuild the list and the near walls at the positions `s`, of time `time` (s).
+    fn rebuild(&mut self, s: &GrainState, time: f64) {
+        let mut poses = Vec::new();
+        poses_at(&self.walls, time, &mut poses);
+        if !poses.is_empty() {
+            self.search.place_walls(&poses);
+        }
+        self.list.rebuild(s, &mut self.search);
+        let skin = self.list.skin;
+        self.near
+            .rebuild(&self.walls, &poses, &self.search, s, skin, time);
     }
-    list.rebuild(s, search);
-    near.rebuild(walls, &poses, search, s, list.skin, time);
+
+    /// [`Self::rebuild`] on the engine's threads (the kernel's search is parallel).
+    fn rebuild_on_pool(&mut self, s: &GrainState, time: f64) {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| self.rebuild(s, time));
+    }
 }

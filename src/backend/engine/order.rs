@@ -47,6 +47,13 @@ pub struct Order {
     /// Each grain's representative: itself, or its clump's first sphere (a clump's
     /// spheres sort as one, at the place of that sphere).
     rep: Vec<u32>,
+    /// The ids stay in their own order: a scene with clumps, which steps one force
+    /// evaluation at a time (`Backend::advance` takes no clumps), would move its whole
+    /// state into the slots and back at every evaluation, more than the order saves
+    /// (`scenarios/clump_pile.json`: 29% of its run time in the moves).
+    fixed: bool,
+    /// `id_of` is the identity: nothing to move on entry and exit.
+    identity: bool,
 }
 
 impl Order {
@@ -74,8 +81,15 @@ impl Order {
         Order {
             id_of: id.clone(),
             slot_of: id,
+            fixed: model.grains.clump.iter().any(|&c| c != NO_CLUMP),
             rep,
+            identity: true,
         }
+    }
+
+    /// Whether slot k holds grain k for every k.
+    pub fn is_identity(&self) -> bool {
+        self.identity
     }
 
     /// Grains in the order.
@@ -87,6 +101,9 @@ impl Order {
     /// (a checkpoint's; false, and nothing changed, if not).
     pub fn set(&mut self, id_of: &[u32]) -> bool {
         let n = self.len();
+        if id_of.len() != n {
+            return false;
+        }
         let mut slot_of = vec![u32::MAX; n];
         for (k, &id) in id_of.iter().enumerate() {
             match slot_of.get_mut(id as usize) {
@@ -94,9 +111,7 @@ impl Order {
                 _ => return false,
             }
         }
-        if id_of.len() != n {
-            return false;
-        }
+        self.identity = id_of.iter().enumerate().all(|(k, &id)| id as usize == k);
         self.id_of = id_of.to_vec();
         self.slot_of = slot_of;
         true
@@ -105,8 +120,12 @@ impl Order {
     /// The spatial order of the grains in `work` (by slot of this order): ids sorted by
     /// the Morton code of their representative's cell, then by representative and id, so
     /// that a clump's spheres stay together and in order. Grains gone through a sink go
-    /// last. Cells are the largest grain diameter.
+    /// last. Cells are the largest grain diameter. A scene with clumps keeps its order
+    /// (see `fixed`).
     pub fn spatial(&self, work: &GrainState) -> Vec<u32> {
+        if self.fixed {
+            return self.id_of.clone();
+        }
         let present = |k: usize| work.present(k) && work.x[k].is_finite();
         let (mut lo, mut hi) = (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY));
         for k in (0..work.len()).filter(|&k| present(k)) {
@@ -136,7 +155,8 @@ impl Order {
     /// `from[k]` of this one, and slot k of this one becomes slot `to[k]`.
     pub fn moves_to(&self, next: &[u32]) -> (Vec<u32>, Vec<u32>) {
         let from: Vec<u32> = next.iter().map(|&id| self.slot_of[id as usize]).collect();
-        (from.clone(), inverse(&from))
+        let to = inverse(&from);
+        (from, to)
     }
 
     /// Pairs of slots (increasing, with histories) as pairs of ids, increasing.
@@ -349,6 +369,21 @@ mod tests {
     }
 
     #[test]
+    fn a_scene_with_clumps_keeps_its_order() {
+        let mut m = crate::experiments::build::small_bed(6, 4, 0.01, 0.0, 3);
+        let n = m.grains.len();
+        m.grains.position.reverse();
+        let s = GrainState::new(&m);
+        let free = Order::new(&m);
+        assert_ne!(free.spatial(&s), free.id_of, "free spheres are sorted");
+        m.grains.clump[0] = 0;
+        m.grains.clump[1] = 0;
+        let clumped = Order::new(&m);
+        assert_eq!(clumped.spatial(&s), (0..n as u32).collect::<Vec<_>>());
+        assert!(clumped.is_identity());
+    }
+
+    #[test]
     fn only_a_permutation_of_every_id_is_taken_as_an_order() {
         let m = crate::experiments::build::small_bed(2, 2, 0.01, 0.0, 1);
         let n = m.grains.len() as u32;
@@ -358,5 +393,8 @@ mod tests {
         let rev: Vec<u32> = (0..n).rev().collect();
         assert!(o.set(&rev));
         assert_eq!(o.slot_of[0], n - 1);
+        assert!(!o.is_identity());
+        assert!(o.set(&(0..n).collect::<Vec<_>>()));
+        assert!(o.is_identity());
     }
 }

@@ -23,6 +23,7 @@
 //! chunks are claimed dynamically, which changes who computes a chunk, never what.
 
 use std::ops::Range;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::chunked::{Chunk, Eval, Layout, ListParts, Loads, cross_chunk, gather_chunk, parts};
@@ -31,7 +32,7 @@ use super::neighbours::Hist;
 use super::order::sort_due;
 use super::team::{self, Member, Parts, Pooled};
 use super::walls::{Scratch, WallPass, poses_at, walls_moved};
-use super::{Engine, Search, rebuild, refresh};
+use super::{Engine, Search};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::LossSum;
 use crate::dynamics::{GrainState, Interactions, StepStats, VelocityVerlet};
@@ -125,16 +126,7 @@ impl<S: Search> Engine<S> {
             if end == End::Sort && !sorted {
                 continue;
             }
-            let Engine {
-                search,
-                list,
-                walls,
-                near,
-                pool,
-                ..
-            } = self;
-            let time = (s.step + 1) as f64 * integ.dt;
-            pool.install(|| rebuild(list, near, walls, search, s, time));
+            self.rebuild_on_pool(s, (s.step + 1) as f64 * integ.dt);
         }
         taken
     }
@@ -146,19 +138,12 @@ impl<S: Search> Engine<S> {
         if sort_due(self.step + 1) {
             self.resort(s);
         }
-        let parallel = self.threads() > 1 && s.len() >= PARALLEL_MIN_GRAINS;
-        let Engine {
-            search,
-            list,
-            walls,
-            near,
-            pool,
-            ..
-        } = self;
-        if parallel {
-            pool.install(|| refresh(list, near, walls, search, s, true));
+        // one thread: no hand-off to the pool (a wake-up per evaluation)
+        if self.threads() > 1 && s.len() >= PARALLEL_MIN_GRAINS {
+            let pool = Arc::clone(&self.pool);
+            pool.install(|| self.refresh(s, true));
         } else {
-            refresh(list, near, walls, search, s, false);
+            self.refresh(s, false);
         }
         // no drift or kick is taken: the integrator gives only the time step
         let integ = VelocityVerlet {

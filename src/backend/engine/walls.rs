@@ -151,6 +151,22 @@ struct Touch<'a> {
     neighbours: &'a [u32],
 }
 
+impl<'a> Touch<'a> {
+    /// Wall `wall`'s contact with its velocity there, and its neighbouring triangles.
+    fn at(
+        wall: usize,
+        (contact, velocity): (AnalyticContact, Vec3),
+        neighbours: &'a [u32],
+    ) -> Self {
+        Touch {
+            wall,
+            contact,
+            velocity,
+            neighbours,
+        }
+    }
+}
+
 /// Settings of a wall evaluation.
 pub struct WallPass<'a> {
     /// Walls.
@@ -216,13 +232,7 @@ impl WallPass<'_> {
             match &wall.geom {
                 WallGeom::Plane { point, normal } => {
                     if let Some(pc) = plane_contact(x, r, *point, *normal) {
-                        let (contact, velocity) = world(&pc, Vec3::ZERO);
-                        let t = Touch {
-                            wall: w,
-                            contact,
-                            velocity,
-                            neighbours: &[],
-                        };
+                        let t = Touch::at(w, world(&pc, Vec3::ZERO), &[]);
                         self.one(s, i, t, slots, &mut out);
                     }
                 }
@@ -231,13 +241,7 @@ impl WallPass<'_> {
                     cyl.at(self.time).contacts(x, r, &mut scr.analytic);
                     for pc in &scr.analytic {
                         let spin = cyl.velocity_at(x + (r - pc.overlap) * pc.normal);
-                        let (contact, velocity) = world(pc, spin);
-                        let t = Touch {
-                            wall: w,
-                            contact,
-                            velocity,
-                            neighbours: &[],
-                        };
+                        let t = Touch::at(w, world(pc, spin), &[]);
                         self.one(s, i, t, slots, &mut out);
                     }
                 }
@@ -255,13 +259,7 @@ impl WallPass<'_> {
                             normal: -mc.normal,
                             overlap: mc.overlap,
                         };
-                        let (contact, velocity) = world(&own, Vec3::ZERO);
-                        let t = Touch {
-                            wall: w,
-                            contact,
-                            velocity,
-                            neighbours: &scr.nbrs,
-                        };
+                        let t = Touch::at(w, world(&own, Vec3::ZERO), &scr.nbrs);
                         self.one(s, i, t, slots, &mut out);
                     }
                 }

@@ -31,7 +31,7 @@ pub struct PairLaw {
 
 impl PairLaw {
     /// Forces and torques on grain i for this contact; updates its state.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(
         &self,
         g: &PairGeometry,

@@ -90,7 +90,7 @@ impl VelocityVerlet {
     /// Steps 1–2 for one grain's translation: v(n+½), the predicted v and the new x.
     #[inline(always)]
     pub fn drift(&self, x: &mut Vec3, v: &mut Vec3, vp: &mut Vec3, f: Vec3, m: f64) {
-        let (h, a) = (0.5 * self.dt, f / m + self.gravity);
+        let (h, a) = (0.5 * self.dt, f * m.recip() + self.gravity);
         let v_half = *v + h * a;
         *v = v_half;
         *vp = v_half + h * a;
@@ -113,7 +113,7 @@ impl VelocityVerlet {
             *wp = *w;
             return;
         }
-        let (h, alpha) = (0.5 * self.dt, t / inertia);
+        let (h, alpha) = (0.5 * self.dt, t * inertia.recip());
         let w_half = *w + h * alpha;
         *w = w_half;
         *wp = w_half + h * alpha;
@@ -167,14 +167,15 @@ impl VelocityVerlet {
     /// Step 4 for one grain's translation.
     #[inline(always)]
     pub fn kick_one(&self, v: &mut Vec3, f: Vec3, impulse: Vec3, m: f64) {
-        *v += 0.5 * self.dt * (f / m + self.gravity) + impulse / m;
+        let inv_m = m.recip();
+        *v += 0.5 * self.dt * (f * inv_m + self.gravity) + impulse * inv_m;
     }
 
     /// Step 4 for one grain's rotation.
     #[inline(always)]
     pub fn kick_spin(&self, w: &mut Vec3, t: Vec3, inertia: f64, locked: bool) {
         if !locked {
-            *w += 0.5 * self.dt * (t / inertia);
+            *w += 0.5 * self.dt * (t * inertia.recip());
         }
     }
 

@@ -46,6 +46,18 @@ impl StepStats {
         m
     }
 
+    /// [`Self::overlap`] of a contact's `overlap` (m) over its grains' smaller diameter
+    /// `d` (m), divided only where the quotient can reach the maximum: below the test's
+    /// bound the rounded quotient is smaller than the maximum (the bound is 1e-12 below it,
+    /// far more than the roundings of the product and the quotient), so the result is that
+    /// of dividing every time.
+    #[inline]
+    pub fn overlap_by(&mut self, overlap: f64, d: f64, pair: [u32; 2]) {
+        if overlap >= self.max_overlap_over_d * d * (1.0 - 1e-12) {
+            self.overlap(overlap / d, pair);
+        }
+    }
+
     /// Take a contact's overlap over d into the maximum, with its grains.
     #[inline]
     pub fn overlap(&mut self, over_d: f64, pair: [u32; 2]) {
@@ -88,8 +100,8 @@ pub struct GrainPair {
     pub roll_inertia: (f64, f64),
     /// Lever arms from the centres of i and j to the contact point (m).
     pub arms: (f64, f64),
-    /// Overlap over the smaller diameter.
-    pub overlap_over_d: f64,
+    /// The smaller diameter of the two grains (m), for the overlap statistic.
+    pub d_min: f64,
 }
 
 /// What a grain pair contact does to both grains.
@@ -200,7 +212,7 @@ pub fn grain_pair_close(
             (0.0, 0.0)
         },
         arms: (ai, aj),
-        overlap_over_d: overlap / (2.0 * ri.min(rj)),
+        d_min: 2.0 * ri.min(rj),
     })
 }
 

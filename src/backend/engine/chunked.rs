@@ -35,11 +35,11 @@ pub struct Eval<'a> {
 }
 
 impl Eval<'_> {
-    /// Count a touching pair `e` (forces `p`, overlap over d `ov`) in `st`.
+    /// Count a touching pair `e` (forces `p`, overlap and smaller diameter `ov`) in `st`.
     #[inline]
-    fn count(&self, st: &mut StepStats, e: Entry, p: &PairForces, ov: f64) {
+    fn count(&self, st: &mut StepStats, e: Entry, p: &PairForces, ov: (f64, f64)) {
         st.grain_contacts += 1;
-        st.overlap(ov, [e.i, e.j]);
+        st.overlap_by(ov.0, ov.1, [e.i, e.j]);
         if self.correct && self.losses {
             st.loss.add(&p.loss, self.dt);
         }
@@ -56,7 +56,7 @@ pub struct CrossOut {
 }
 
 /// Evaluate one listed pair with its history (`active`, `state`, updated); returns its
-/// forces and overlap over d if touching.
+/// forces, overlap and the pair's smaller diameter (m) if touching.
 ///
 /// Most listed pairs do not touch: their distance test is inlined into the loop, and only
 /// a touching pair pays for the call into the contact law.
@@ -67,7 +67,7 @@ pub(super) fn eval_entry(
     active: &mut bool,
     state: &mut ContactState,
     cx: Eval<'_>,
-) -> Option<(PairForces, f64)> {
+) -> Option<(PairForces, (f64, f64))> {
     let (i, j) = (e.i as usize, e.j as usize);
     let (d, rsum) = (s.x[j] - s.x[i], s.radius[i] + s.radius[j]);
     if d.length_squared() >= rsum * rsum {
@@ -86,13 +86,13 @@ fn eval_close(
     active: &mut bool,
     state: &mut ContactState,
     cx: Eval<'_>,
-) -> Option<(PairForces, f64)> {
+) -> Option<(PairForces, (f64, f64))> {
     match grain_pair_close(s, i, j, d, cx.dt, cx.laws.uses_roll_inertia()) {
         Some(c) => {
             let law = cx.laws.get(s.material[i], s.material[j]);
             let p = evaluate_pair(&c, law, state, !*active, cx.dt, cx.correct);
             *active = true;
-            Some((p, c.overlap_over_d))
+            Some((p, (c.kin.overlap, c.d_min)))
         }
         // coincident centres: no normal, no contact
         None => {

@@ -372,17 +372,16 @@ impl<S: Search> Engine<S> {
         // final kick. The kick adds finite terms to finite values, so this flags the same
         // steps as a check after the kick, except a velocity that overflows to infinity
         // from finite forces: that is flagged one step later.
+        // A finite value times 0 is ±0, an infinite or NaN one NaN: one sum over the
+        // grains tells, without a branch per value.
         let not_finite = |g: Range<usize>, st: &GrainState, f: &[Vec3], t: &[Vec3], im: &[Vec3]| {
-            let fine = |i: usize| {
-                let l = i - g.start;
-                st.x[i].is_finite()
-                    && st.v[i].is_finite()
-                    && st.w[i].is_finite()
-                    && f[l].is_finite()
-                    && t[l].is_finite()
-                    && im[l].is_finite()
-            };
-            !g.clone().all(fine)
+            let mut z = Vec3::ZERO;
+            for (l, i) in g.clone().enumerate() {
+                for u in [st.x[i], st.v[i], st.w[i], f[l], t[l], im[l]] {
+                    z += u * 0.0;
+                }
+            }
+            !z.is_finite()
         };
         // 5. the final kick of grains `r`, when the run ends after it
         let kick_block = |r: Range<usize>| {

@@ -5,6 +5,7 @@ pub mod beverloo;
 mod bulk;
 pub mod dispersion;
 pub mod drum;
+pub mod markov;
 pub mod mixing;
 
 pub use bulk::{BulkRegion, coordination, coordination_apart, packing_fraction};

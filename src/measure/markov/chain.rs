@@ -1,0 +1,206 @@
+//! A Markov chain on cells: the row-stochastic matrix P (sparse rows), its action on
+//! row vectors s ↦ s P, its stationary distribution and |λ₂|.
+
+/// A row-stochastic matrix in compressed rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// Row `i`'s entries are `start[i]..start[i + 1]`.
+    pub start: Vec<usize>,
+    /// Their columns.
+    pub col: Vec<u32>,
+    /// Their probabilities (each row sums to 1).
+    pub p: Vec<f64>,
+}
+
+/// Above this many cells |λ₂| comes from a power iteration instead of the dense Schur
+/// form (whose cost grows as n³: 1,500 cells take about a second).
+const DENSE_MAX: usize = 1500;
+
+impl Chain {
+    /// P_ij = C_ij / Σ_j C_ij from weighted counts, given as sorted rows of
+    /// (column, weight); a row without counts stays where it is (P_ii = 1).
+    pub fn from_counts(rows: &[Vec<(u32, f64)>]) -> Chain {
+        let mut c = Chain {
+            start: vec![0],
+            col: Vec::new(),
+            p: Vec::new(),
+        };
+        for (i, r) in rows.iter().enumerate() {
+            let sum: f64 = r.iter().map(|e| e.1).sum();
+            if sum > 0.0 {
+                for &(j, w) in r {
+                    c.col.push(j);
+                    c.p.push(w / sum);
+                }
+            } else {
+                c.col.push(i as u32);
+                c.p.push(1.0);
+            }
+            c.start.push(c.col.len());
+        }
+        c
+    }
+
+    /// Cells.
+    pub fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Whether the chain has no cells.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// s P.
+    pub fn step(&self, s: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; s.len()];
+        self.step_into(s, &mut out);
+        out
+    }
+
+    /// s P into `out` (overwritten).
+    pub fn step_into(&self, s: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for (i, &si) in s.iter().enumerate() {
+            if si == 0.0 {
+                continue;
+            }
+            for e in self.start[i]..self.start[i + 1] {
+                out[self.col[e] as usize] += si * self.p[e];
+            }
+        }
+    }
+
+    /// Row `i` of P^k, dense.
+    pub fn row_power(&self, i: usize, k: usize) -> Vec<f64> {
+        let mut s = vec![0.0; self.len()];
+        s[i] = 1.0;
+        for _ in 0..k {
+            s = self.step(&s);
+        }
+        s
+    }
+
+    /// The stationary distribution π = π P (power iteration from the uniform vector; for
+    /// a periodic chain, the mean of two successive iterates).
+    pub fn stationary(&self) -> Vec<f64> {
+        let n = self.len();
+        let mut s = vec![1.0 / n as f64; n];
+        for _ in 0..20_000 {
+            let next = self.step(&s);
+            let change: f64 = next.iter().zip(&s).map(|(a, b)| (a - b).abs()).sum();
+            let mean: Vec<f64> = next.iter().zip(&s).map(|(a, b)| 0.5 * (a + b)).collect();
+            s = next;
+            if change < 1e-13 {
+                return s;
+            }
+            if change < 1e-9 {
+                s = mean;
+            }
+        }
+        s
+    }
+
+    /// |λ₂|, the largest modulus of an eigenvalue of P other than the one at 1 (for an
+    /// irreducible chain; 0 for one cell).
+    pub fn lambda2(&self) -> f64 {
+        let n = self.len();
+        if n < 2 {
+            return 0.0;
+        }
+        if n <= DENSE_MAX
+            && let Some(l) = self.lambda2_dense()
+        {
+            return l;
+        }
+        self.lambda2_power()
+    }
+
+    /// From the eigenvalues of the dense matrix (real Schur form).
+    fn lambda2_dense(&self) -> Option<f64> {
+        let n = self.len();
+        let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            for e in self.start[i]..self.start[i + 1] {
+                m[(i, self.col[e] as usize)] += self.p[e];
+            }
+        }
+        let schur = nalgebra::linalg::Schur::try_new(m, 1e-14, 100_000)?;
+        let mut moduli: Vec<f64> = schur
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .collect();
+        moduli.sort_by(|a, b| b.total_cmp(a));
+        Some(moduli[1])
+    }
+
+    /// The growth rate of a zero-sum vector under s ↦ s P (the zero-sum vectors are kept
+    /// zero-sum by P and hold every eigenvalue but λ₁ = 1), as a geometric mean over many
+    /// steps so that a complex pair does not make it oscillate.
+    fn lambda2_power(&self) -> f64 {
+        let n = self.len();
+        let mut s: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1013) as f64 - 506.0).collect();
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let fix = |v: &mut Vec<f64>| {
+            let m = v.iter().sum::<f64>() / n as f64;
+            v.iter_mut().for_each(|x| *x -= m);
+            let l = norm(v);
+            if l > 0.0 {
+                v.iter_mut().for_each(|x| *x /= l);
+            }
+        };
+        fix(&mut s);
+        for _ in 0..500 {
+            s = self.step(&s);
+            fix(&mut s);
+        }
+        let mut log_sum = 0.0;
+        let steps = 500;
+        for _ in 0..steps {
+            s = self.step(&s);
+            let sum = s.iter().sum::<f64>() / n as f64;
+            s.iter_mut().for_each(|x| *x -= sum);
+            let l = norm(&s);
+            if l == 0.0 {
+                return 0.0;
+            }
+            log_sum += l.ln();
+            s.iter_mut().for_each(|x| *x /= l);
+        }
+        (log_sum / steps as f64).exp()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ring of n cells: stay with probability a, move on with 1 − a. Its eigenvalues
+    /// are a + (1 − a) e^{2πik/n}.
+    fn ring(n: usize, a: f64) -> Chain {
+        let rows: Vec<Vec<(u32, f64)>> = (0..n)
+            .map(|i| {
+                let mut r = vec![(i as u32, a), (((i + 1) % n) as u32, 1.0 - a)];
+                r.sort_by_key(|e| e.0);
+                r
+            })
+            .collect();
+        Chain::from_counts(&rows)
+    }
+
+    #[test]
+    fn lambda2_of_a_ring_is_its_closed_form_dense_and_by_power() {
+        let (n, a) = (50, 0.7);
+        let c = ring(n, a);
+        let th = 2.0 * std::f64::consts::PI / n as f64;
+        let exact = ((a + (1.0 - a) * th.cos()).powi(2) + ((1.0 - a) * th.sin()).powi(2)).sqrt();
+        let dense = c.lambda2();
+        assert!((dense - exact).abs() < 1e-9, "{dense} vs {exact}");
+        let power = c.lambda2_power();
+        // a complex pair of equal modulus: the geometric mean converges slowly
+        assert!((power - exact).abs() < 1e-3 * exact, "{power} vs {exact}");
+        let pi = c.stationary();
+        assert!(pi.iter().all(|&x| (x - 1.0 / n as f64).abs() < 1e-9));
+    }
+}

@@ -1,0 +1,34 @@
+//! Mixing beyond the run: a Markov chain on cells fitted from DEM trajectories
+//! (Inoue & Yamaguchi 1970; the review of Berthiaux & Mizonov 2004), which carries the
+//! DEM's own tracer state forward in steps of a lag τ and predicts Lacey's index and the
+//! mixing time long after the DEM run ends.
+//!
+//! - `track`: the sampled centres (and the vessel's pose) the model is fitted to;
+//! - `cells`: the grid of cells, in the lab or the vessel frame;
+//! - `fit`: transition counts over the lag and the cells kept;
+//! - `chain`: the stochastic matrix, its stationary distribution and |λ₂|;
+//! - `predict`: species volumes carried by the chain and Lacey's index of a prediction;
+//! - `checks`: Chapman–Kolmogorov, implied timescales, stationarity;
+//! - `analyse`: all of it in one call; `write`: the files of a fitted model.
+
+mod analyse;
+pub mod cells;
+pub mod chain;
+pub mod checks;
+pub mod fit;
+pub mod predict;
+pub mod track;
+mod write;
+
+pub use analyse::{Analysis, BOOTSTRAP, MAX_UNTIL_S, MarkovError, Options, Row, analyse};
+pub use cells::Frame;
+pub use track::{Track, TrackWriter};
+pub use write::{Report, report, write_outputs};
+
+/// Default cell side, in mean particle diameters: coarse enough that a cell holds some
+/// 15 particles at a packing fraction of 0.6 (its row's counts are not noise), fine
+/// enough to resolve a bed a few tens of diameters across.
+pub const CELL_DIAMETERS: f64 = 3.0;
+
+/// The track file in a run folder.
+pub const TRACK_FILE: &str = "markov_track.bin";

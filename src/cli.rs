@@ -171,6 +171,29 @@ pub enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
     },
+    /// Refit the Markov mixing model of a run from its recorded track, and predict.
+    Markov {
+        /// The run folder (with markov_track.bin).
+        run_dir: PathBuf,
+        /// Lag (s), rounded to whole output intervals.
+        #[arg(long)]
+        tau: Option<f64>,
+        /// Fit window FROM,TO (s).
+        #[arg(long)]
+        fit: Option<String>,
+        /// Cell side (m).
+        #[arg(long)]
+        cell_m: Option<f64>,
+        /// Predict until this simulated time (s).
+        #[arg(long)]
+        until: Option<f64>,
+        /// "lab" or "vessel".
+        #[arg(long)]
+        frame: Option<String>,
+        /// Write markov.csv, markov.json and the rest here (default: the run folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Check a scenario without running it.
     Check {
         /// Scenario file (JSON).

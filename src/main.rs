@@ -15,6 +15,7 @@ use mixdem::scenario;
 mod cli;
 mod commands;
 mod lifecycle;
+mod markov_cmd;
 mod mesh_cmd;
 mod silo;
 use cli::{BenchCommand, Cli, Command, ExportCommand, SceneArg};
@@ -276,6 +277,56 @@ fn real_main() -> anyhow::Result<ExitCode> {
                 return Err(e);
             }
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Markov {
+            run_dir,
+            tau,
+            fit,
+            cell_m,
+            until,
+            frame,
+            out,
+        } => {
+            let fit = match fit.as_deref().map(markov_cmd::window).transpose() {
+                Ok(f) => f,
+                Err(e) => {
+                    eprintln!("error: --fit: {e}");
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            let frame = match frame.as_deref() {
+                None => None,
+                Some("lab") => Some(mixdem::measure::markov::Frame::Lab),
+                Some("vessel") => Some(mixdem::measure::markov::Frame::Vessel),
+                Some(f) => {
+                    eprintln!("error: --frame {f}: use lab or vessel");
+                    return Ok(ExitCode::from(2));
+                }
+            };
+            for (name, v) in [("--tau", tau), ("--cell-m", cell_m), ("--until", until)] {
+                if let Some(v) = v
+                    && !(v.is_finite() && v > 0.0)
+                {
+                    eprintln!("error: {name} {v}: give a positive number");
+                    return Ok(ExitCode::from(2));
+                }
+            }
+            let r = markov_cmd::Refit {
+                tau_s: tau,
+                fit_s: fit,
+                cell_m,
+                until_s: until,
+                frame,
+                out,
+            };
+            match markov_cmd::refit(&run_dir, r) {
+                Ok(()) => Ok(ExitCode::SUCCESS),
+                Err(e) if e.downcast_ref::<markov_cmd::BadInput>().is_some() => {
+                    eprintln!("error: {e}");
+                    Ok(ExitCode::from(2))
+                }
+                Err(e) => Err(e),
+            }
         }
         Command::Check { scenario: path } => match scenario::load_path(&path) {
             Ok(model) => {

@@ -45,7 +45,8 @@ const SCENARIO: &str = r#"{
     {"name": "bin", "material": "glass", "box": {"min_m": [0, 0, 0], "max_m": [0.1, 0.1, 0.2], "open_top": true}},
     {"name": "fan", "material": "glass", "mesh": {"file": "fan.stl"}}
   ],
-  "run": {"duration_s": 0.3, "output_interval_s": 0.01, "seed": 3}
+  "run": {"duration_s": 0.3, "output_interval_s": 0.01, "seed": 3},
+  "measures": {"markov": {}}
 }"#;
 
 /// A floor at z = 0.02 m of 8 triangles round the box's centre line, facing up.
@@ -74,11 +75,19 @@ fn fan_floor() -> String {
 /// Every output file of a run folder but the checkpoint and run.json, with its bytes.
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
     // the tables (the energy ledger's sums among them) and the pictures too
-    let tables = ["summary", "walls", "energy", "mixing", "dispersion"];
+    // the Markov model's track too (appended as the run goes, cut back on resume)
+    let tables = [
+        "summary.csv",
+        "walls.csv",
+        "energy.csv",
+        "mixing.csv",
+        "dispersion.csv",
+        "markov_track.bin",
+    ];
     let mut files: Vec<(String, Vec<u8>)> = tables
         .iter()
         .map(|t| {
-            let name = format!("{t}.csv");
+            let name = t.to_string();
             let bytes = std::fs::read(dir.join(&name)).unwrap();
             (name, bytes)
         })

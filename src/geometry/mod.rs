@@ -8,6 +8,7 @@ pub mod mesh_io;
 pub mod mixer_limits;
 pub mod mixers;
 pub mod shapes;
+pub mod symmetry;
 pub mod triangle;
 pub mod union_mass;
 pub mod walls;

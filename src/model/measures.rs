@@ -74,6 +74,28 @@ pub struct VesselAxis {
     pub radius_m: f64,
 }
 
+/// Settings of the Markov-chain mixing model (`measure::markov`, the `markov*` outputs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct MarkovSpec {
+    /// The frame of the cells.
+    pub frame: crate::measure::markov::Frame,
+    /// The wall whose pose is the vessel frame (the turning vessel), if any.
+    pub vessel: Option<usize>,
+    /// The turning vessel's period at full speed (s), for the default lag.
+    pub period_s: Option<f64>,
+    /// Cell side (m).
+    pub cell_m: f64,
+    /// Lag (s); None: the default (one period in the vessel frame, else from the implied
+    /// timescales).
+    pub tau_s: Option<f64>,
+    /// Fit window (s); None: from the reference time to the end of the run.
+    pub fit_window_s: Option<(f64, f64)>,
+    /// Predict until (s); None: the default (see `measure::markov::Options::until_s`).
+    pub predict_until_s: Option<f64>,
+    /// Keep the track file (`markov_track.bin`) for `mixdem markov`.
+    pub record: bool,
+}
+
 /// Everything a run measures beside the summary.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Measures {
@@ -85,6 +107,8 @@ pub struct Measures {
     pub snapshots: Snapshots,
     /// Write `vtk/` files every this much simulated time (s); None: no VTK output.
     pub vtk_interval_s: Option<f64>,
+    /// The Markov-chain mixing model; None: nothing of it is computed.
+    pub markov: Option<MarkovSpec>,
 }
 
 impl Default for Measures {
@@ -99,6 +123,7 @@ impl Default for Measures {
                 size_px: 640,
             },
             vtk_interval_s: None,
+            markov: None,
         }
     }
 }

@@ -14,7 +14,9 @@ mod walls;
 pub use clumps::{ClumpSet, ClumpTemplate, NO_CLUMP};
 pub use grains::{GrainSet, Species};
 pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
-pub use measures::{Coloring, Measures, MixingSpec, Snapshots, Tracer, VesselAxis, View};
+pub use measures::{
+    Coloring, MarkovSpec, Measures, MixingSpec, Snapshots, Tracer, VesselAxis, View,
+};
 pub use motion::{Motion, Pose};
 pub use walls::{Wall, WallShape};
 

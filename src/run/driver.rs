@@ -109,6 +109,10 @@ pub struct RunReport {
     /// The first output time from which Lacey's index stayed at or above the scenario's
     /// threshold (s); None if it was below at the end.
     pub mixing_time_s: Option<f64>,
+    /// The Markov model's report (`measure::markov::Report`), or `{"error": …}` when it
+    /// could not be fitted; absent without `measures.markov`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub markov: Option<serde_json::Value>,
 }
 
 /// The backend of `kind` for `model`.
@@ -357,6 +361,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     bar.finish_and_clear();
     writer.finish()?;
     obs.plots()?;
+    let markov = obs.markov();
     let report = RunReport {
         status: if instability.is_some() {
             "unstable"
@@ -374,6 +379,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
         ke_peak_j: at.ke_peak_j,
         ke_final_j: at.ke_now_j,
         mixing_time_s: obs.mixing_time(),
+        markov,
     };
     write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)

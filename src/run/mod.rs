@@ -6,6 +6,7 @@ pub mod folder;
 pub mod guard;
 pub mod needs;
 pub mod observe;
+mod observe_markov;
 mod observe_plots;
 pub mod simulation;
 pub mod stop;

@@ -18,6 +18,7 @@
 use std::path::{Path, PathBuf};
 
 use super::Simulation;
+use super::observe_markov::Recorder;
 use crate::dynamics::ledger::{Ledger, LossSum, WallLoad};
 use crate::geometry::generate;
 use crate::math::Vec3;
@@ -53,6 +54,9 @@ pub struct ObserverState {
     pub snapshots: usize,
     /// Times of the VTK frames written (s).
     pub vtk_times: Vec<f64>,
+    /// Bytes of the Markov model's track file (`observe_markov`).
+    #[serde(default)]
+    pub markov_bytes: u64,
 }
 
 /// The observers of one run.
@@ -64,6 +68,7 @@ pub struct Observers<'m> {
     pub state: ObserverState,
     ref_time: f64,
     snapshot_times: Vec<f64>,
+    markov: Option<Recorder>,
 }
 
 fn header(k: usize, model: &Model) -> String {
@@ -134,6 +139,12 @@ impl<'m> Observers<'m> {
             let vtk = dir.join("vtk");
             std::fs::create_dir_all(&vtk).map_err(|e| OutputError::new(&vtk, e))?;
         }
+        let markov = Recorder::new(
+            model,
+            dir,
+            ref_time,
+            resumed.as_ref().map(|s| s.markov_bytes),
+        )?;
         Ok(Observers {
             model,
             dir: dir.to_path_buf(),
@@ -141,6 +152,7 @@ impl<'m> Observers<'m> {
             state: resumed.unwrap_or_default(),
             ref_time,
             snapshot_times,
+            markov,
         })
     }
 
@@ -172,6 +184,7 @@ impl<'m> Observers<'m> {
         for (b, tab) in self.state.bytes.iter_mut().zip(&self.tables) {
             *b = tab.as_ref().map_or(0, Table::bytes);
         }
+        self.state.markov_bytes = self.markov.as_ref().map_or(0, Recorder::bytes);
         Ok(())
     }
 
@@ -267,6 +280,14 @@ impl<'m> Observers<'m> {
         }
         if let Some(tr) = self.state.tracks.as_mut() {
             tr.update(&p.x, axis);
+        }
+        if let Some(rec) = self.markov.as_mut() {
+            let model = self.model;
+            let volume = |k: usize| {
+                let density = model.materials[s.material[p.first[k]] as usize].density_kg_m3;
+                p.mass[k] / density
+            };
+            rec.sample(model, t, &p, &self.state.tracer, volume)?;
         }
         if let Some(m) = ms.mixing {
             let (pts, tr): (Vec<Vec3>, Vec<bool>) = (0..p.x.len())
@@ -440,6 +461,13 @@ impl<'m> Observers<'m> {
     /// stayed at or above the threshold (None if it is not there at the end).
     pub fn mixing_time(&self) -> Option<f64> {
         self.state.mixed_since
+    }
+
+    /// Fit the Markov model of the run (if its scenario asks for one) and write its files:
+    /// what `run.json` says of it.
+    pub fn markov(&mut self) -> Option<serde_json::Value> {
+        let rec = self.markov.take()?;
+        Some(rec.finish(self.model, &self.dir, self.ref_time))
     }
 
     /// Plots of the tables at the end of a run: Lacey's index, power and dissipation,

@@ -26,6 +26,43 @@ pub struct MeasuresSpec {
     /// meshes of moving walls) every this much simulated time (s). Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vtk_interval_s: Option<f64>,
+    /// A Markov-chain model of the mixing fitted from the run's trajectories, which
+    /// predicts Lacey's index and the mixing time beyond the run (`markov.csv`,
+    /// `report.markov` in `run.json`). Default: none (nothing of it is computed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub markov: Option<MarkovFileSpec>,
+}
+
+/// The Markov-chain mixing model. Every field is optional.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MarkovFileSpec {
+    /// "lab" or "vessel": the frame the cells are fixed in. Default: "vessel" when the
+    /// first turning wall is a mesh that is not symmetric about its axis (V-blender,
+    /// double cone, tote: each cell is then a place in the vessel and the flow
+    /// periodic), else "lab" (drums, mills, fixed vessels with impellers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<String>,
+    /// Side of the cubic cells (m). Default 3 mean particle diameters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_m: Option<f64>,
+    /// The lag τ (s), rounded to whole output intervals. Default: one vessel period in
+    /// the vessel frame; in the lab frame, the shortest lag at which the implied
+    /// timescale has levelled off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau_s: Option<f64>,
+    /// The window [from, to] (s) whose transitions are counted. Default: from the
+    /// reference time (the first output after settling) to the end of the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit_window_s: Option<[f64; 2]>,
+    /// Predict until this simulated time (s). Default: twice the predicted mixing time
+    /// (at least the run's end, at most one hour after the reference time).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predict_until_s: Option<f64>,
+    /// Keep the sampled trajectories (`markov_track.bin`, 12 bytes per particle per
+    /// output) so that `mixdem markov RUN_DIR` can refit without rerunning. Default true.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record: Option<bool>,
 }
 
 /// Lacey's index: the tracer, the cell size and the count below which a cell is left out.

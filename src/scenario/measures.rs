@@ -41,11 +41,13 @@ pub(crate) fn build(
         Some(v) => Some(cx.positive("measures.vtk_interval_s", v, "the VTK interval")?),
         None => None,
     };
+    let markov = super::markov::build(cx, spec.markov.as_ref(), grains, walls)?;
     Ok(Measures {
         mixing: Some(mixing),
         axis,
         snapshots,
         vtk_interval_s,
+        markov,
     })
 }
 

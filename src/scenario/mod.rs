@@ -36,6 +36,7 @@ mod grid;
 mod inputs;
 mod laws;
 mod load;
+mod markov;
 mod measures;
 mod overlaps;
 mod run_control;

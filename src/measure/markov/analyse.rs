@@ -12,8 +12,9 @@ use super::predict::{Species, crossing, curve, lacey_sampled, mean_count};
 use super::track::Track;
 use crate::math::Rng;
 
-/// What to fit and predict.
-#[derive(Clone, Debug, PartialEq)]
+/// What to fit and predict (kept as JSON in a track's info block, so that a refit starts
+/// from the run's settings).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Options {
     /// The frame of the cells.
     pub frame: Frame,

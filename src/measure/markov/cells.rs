@@ -10,7 +10,7 @@ use super::track::Track;
 use crate::math::Vec3;
 
 /// The frame the cells are fixed in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Frame {
     /// The laboratory: for drums, mills and fixed vessels with impellers (a steady flow).

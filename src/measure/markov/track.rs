@@ -164,7 +164,6 @@ pub struct TrackWriter {
     path: PathBuf,
     out: BufWriter<File>,
     len: u64,
-    n: usize,
 }
 
 impl TrackWriter {
@@ -185,14 +184,13 @@ impl TrackWriter {
             path: path.to_path_buf(),
             out: BufWriter::new(f),
             len: 0,
-            n: volume.len(),
         };
         w.write(&head)?;
         Ok(w)
     }
 
     /// Go on with the file of a stopped run, cut back to the checkpoint's `bytes`.
-    pub fn resume(path: &Path, bytes: u64, n: usize) -> Result<Self, OutputError> {
+    pub fn resume(path: &Path, bytes: u64) -> Result<Self, OutputError> {
         let err = |e| OutputError::new(path, e);
         let f = std::fs::OpenOptions::new()
             .read(true)
@@ -213,7 +211,6 @@ impl TrackWriter {
             path: path.to_path_buf(),
             out,
             len: bytes,
-            n,
         })
     }
 
@@ -225,8 +222,7 @@ impl TrackWriter {
     /// Append the last sample of `track` (flushed: the file holds whole records).
     pub fn append_last(&mut self, track: &Track) -> Result<(), OutputError> {
         let k = track.samples() - 1;
-        debug_assert_eq!(track.len(), self.n);
-        let mut rec = Vec::with_capacity(record_bytes(self.n));
+        let mut rec = Vec::with_capacity(record_bytes(track.len()));
         let (q, s) = track.poses[k];
         for v in [track.times[k], q.x, q.y, q.z, q.w, s.x, s.y, s.z] {
             rec.extend_from_slice(&v.to_le_bytes());
@@ -280,7 +276,7 @@ mod tests {
         assert_eq!(back.info, t.info);
         assert!(back.x[1][0].is_nan() && back.x[0] == [1.0, 0.0, 0.0]);
         // cut back to the first sample, then one more appended
-        let mut w = TrackWriter::resume(&path, at, 2).unwrap();
+        let mut w = TrackWriter::resume(&path, at).unwrap();
         let mut one = Track::read(&path).unwrap();
         one.times.truncate(1);
         one.poses.truncate(1);

@@ -4,7 +4,7 @@
 
 use mixdem::math::{Quat, Rng, Vec3};
 use mixdem::measure::markov::chain::Chain;
-use mixdem::measure::markov::predict::{Species, lacey_expected};
+use mixdem::measure::markov::predict::Species;
 use mixdem::measure::markov::{Frame, Options, Track, analyse};
 
 /// Rows of a random irreducible chain on `n` cells: each cell moves to itself, the next
@@ -126,17 +126,14 @@ fn a_known_chain_is_recovered_within_its_binomial_errors() {
 }
 
 #[test]
-fn predictions_are_the_initial_state_times_powers_of_p_and_lambda2_is_recovered() {
+fn predictions_are_the_initial_state_times_powers_of_p_with_its_scatter_and_lambda2_is_recovered() {
     let mut rng = Rng::new(3);
     let truth = Chain::from_counts(&random_rows(50, &mut rng));
     let track = simulate(&truth, 2000, 200, 1, &on_line, &|i| i < 25, 5);
     let a = analyse(&track, &options(1.0, 1.0)).expect("fit");
     // c₀ P̂ᵏ, propagated here densely, against the rows
     let n = a.chain.len();
-    let mut p = vec![vec![0.0; n]; n];
-    for (i, row) in p.iter_mut().enumerate() {
-        *row = a.chain.row_power(i, 1);
-    }
+    let p_hat: Vec<Vec<f64>> = (0..n).map(|i| a.chain.row_power(i, 1)).collect();
     let first = &track.sample(0);
     let cells: Vec<u32> = first
         .iter()
@@ -145,24 +142,52 @@ fn predictions_are_the_initial_state_times_powers_of_p_and_lambda2_is_recovered(
             a.kept.binary_search(&a.grid.key(p)).expect("a kept cell") as u32
         })
         .collect();
-    let mut s = Species::of_sample(n, &cells, &track.volume, &track.tracer);
+    let s0 = Species::of_sample(n, &cells, &track.volume, &track.tracer);
+    let v = track.volume[0];
     let n_bar = 2000.0 / 50.0;
-    for (k, row) in a.rows.iter().enumerate().take(30) {
-        let want = lacey_expected(&s, n_bar).unwrap();
-        let got = row.predicted.unwrap();
-        assert!((got - want).abs() < 1e-12, "step {k}: {got} vs {want}");
-        let mut next = Species {
-            a: vec![0.0; n],
-            b: vec![0.0; n],
+    // Q = P̂ᵏ, dense; the index of c₀Qᵏ with each particle's own scatter (the module doc
+    // of `predict`), written out here from its definition
+    let mut q: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect();
+    for (k, row) in a.rows.iter().enumerate().take(15) {
+        let mean = |s: &[f64], j: usize| (0..n).map(|c| s[c] * q[c][j]).sum::<f64>();
+        let var = |s: &[f64], j: usize| {
+            (0..n)
+                .map(|c| s[c] * v * q[c][j] * (1.0 - q[c][j]))
+                .sum::<f64>()
         };
-        for (i, row) in p.iter().enumerate() {
-            for (j, pij) in row.iter().enumerate() {
-                next.a[j] += s.a[i] * pij;
-                next.b[j] += s.b[i] * pij;
+        let (ta, tb): (f64, f64) = (s0.a.iter().sum(), s0.b.iter().sum());
+        let p = ta / (ta + tb);
+        let (mut spread, mut scatter) = (0.0, 0.0);
+        for j in 0..n {
+            let (ea, eb) = (mean(&s0.a, j), mean(&s0.b, j));
+            let o = ea + eb;
+            let x = ea / o;
+            spread += o * (x - p).powi(2);
+            let occupied = 1.0 - (-o / v).exp();
+            scatter += ((1.0 - x).powi(2) * var(&s0.a, j) + x * x * var(&s0.b, j)) / o * occupied;
+        }
+        let (s2, s02) = ((spread + scatter) / (ta + tb), p * (1.0 - p));
+        let want = (s02 - s2) / (s02 - s02 / n_bar);
+        let got = row.predicted.unwrap();
+        assert!((got - want).abs() < 1e-11, "step {k}: {got} vs {want}");
+        let mut next = vec![vec![0.0; n]; n];
+        for (c, r) in q.iter().enumerate() {
+            for (i, &qi) in r.iter().enumerate() {
+                for j in 0..n {
+                    next[c][j] += qi * p_hat[i][j];
+                }
             }
         }
-        s = next;
+        q = next;
     }
+    // the prediction starts from the DEM's own index of the same cells
+    let first = &a.rows[0];
+    assert!(
+        (first.predicted.unwrap() - first.dem.unwrap()).abs() < 1e-12,
+        "{first:?}"
+    );
     let (l_true, l_fit) = (truth.lambda2(), a.lambda2);
     eprintln!("|λ₂|: true {l_true:.5}, fitted {l_fit:.5}");
     assert!((l_fit / l_true - 1.0).abs() < 0.01, "{l_fit} vs {l_true}");

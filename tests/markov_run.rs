@@ -143,3 +143,28 @@ fn a_vessel_frame_without_a_turning_vessel_is_refused() {
     assert!(err.contains("measures.markov.frame"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_default_frame_turns_with_vessels_whose_flow_repeats_only_with_their_own_turn() {
+    use mixdem::measure::markov::Frame;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let cases = [
+        ("drum", Frame::Lab),
+        ("mill", Frame::Lab),
+        ("mill_tetra", Frame::Lab),
+        ("v_blender", Frame::Vessel),
+        ("double_cone", Frame::Vessel),
+        ("flat_blade", Frame::Lab),
+        ("ribbon", Frame::Lab),
+    ];
+    for (name, want) in cases {
+        let path = root.join(format!("{name}.json"));
+        let mut doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        doc["measures"]["markov"] = serde_json::json!({});
+        let model = mixdem::scenario::load_str(&doc.to_string(), &path).expect(name);
+        let m = model.measures.markov.expect("markov");
+        assert_eq!(m.frame, want, "{name}");
+        assert!(m.period_s.is_some(), "{name}: a turning wall has a period");
+    }
+}

@@ -14,11 +14,38 @@ const SAMPLES: usize = 400;
 /// (0.137 of a full turn; 2π · 0.137 is not a multiple of 2π/N for small N).
 const TURN: f64 = 2.0 * std::f64::consts::PI * 0.137;
 
+/// The folds tested by [`looks_the_same_in_turn`]: a mill with 4 to 16 lifters, a
+/// four-bladed impeller.
+const FOLDS: [u32; 7] = [4, 5, 6, 8, 10, 12, 16];
+
 /// Whether every tested vertex of `mesh`, turned about the axis through `point` along
-/// unit `axis`, lies within `tol` (m) of the mesh. A polygonal drum of N sides passes for
-/// `tol` ≥ r (1 − cos(π/N)) (0.5% of the radius at N = 32).
+/// unit `axis` by a generic angle, lies within `tol` (m) of the mesh: a body of
+/// revolution. A polygonal drum of N sides passes for `tol` ≥ r (1 − cos(π/N)) (0.5% of
+/// the radius at N = 32).
 pub fn turns_into_itself(mesh: &TriMeshData, point: Vec3, axis: Vec3, tol: f64) -> bool {
-    let rot = Quat::from_axis_angle(axis, TURN);
+    same_after(mesh, point, axis, TURN, tol)
+}
+
+/// Whether the mesh is a body of revolution or has an N-fold symmetry about the axis,
+/// N ≥ 4 (see [`FOLDS`]): a turning vessel whose flow is steady in the lab, or periodic
+/// with a short period (a mill's lifters), as opposed to a V-blender or a double cone
+/// (two-fold at most), whose flow only repeats with the vessel's own turn.
+pub fn looks_the_same_in_turn(mesh: &TriMeshData, point: Vec3, axis: Vec3, tol: f64) -> bool {
+    turns_into_itself(mesh, point, axis, tol)
+        || FOLDS.iter().any(|&n| {
+            same_after(
+                mesh,
+                point,
+                axis,
+                2.0 * std::f64::consts::PI / f64::from(n),
+                tol,
+            )
+        })
+}
+
+/// Whether the tested vertices turned by `angle` lie within `tol` of the mesh.
+fn same_after(mesh: &TriMeshData, point: Vec3, axis: Vec3, angle: f64, tol: f64) -> bool {
+    let rot = Quat::from_axis_angle(axis, angle);
     let stride = mesh.vertices.len().div_ceil(SAMPLES).max(1);
     mesh.vertices.iter().step_by(stride).all(|&v| {
         let p = point + rot * (v - point);

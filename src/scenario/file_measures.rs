@@ -38,9 +38,10 @@ pub struct MeasuresSpec {
 #[serde(deny_unknown_fields)]
 pub struct MarkovFileSpec {
     /// "lab" or "vessel": the frame the cells are fixed in. Default: "vessel" when the
-    /// first turning wall is a mesh that is not symmetric about its axis (V-blender,
-    /// double cone, tote: each cell is then a place in the vessel and the flow
-    /// periodic), else "lab" (drums, mills, fixed vessels with impellers).
+    /// first turning wall is a mesh that is neither a body of revolution nor 4-fold (or
+    /// more) symmetric about its axis, and no wall stays put (V-blender, double cone,
+    /// tote: each cell is then a place in the vessel and the flow periodic), else "lab"
+    /// (drums, mills with lifters, fixed vessels with impellers or ribbons).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame: Option<String>,
     /// Side of the cubic cells (m). Default 3 mean particle diameters.

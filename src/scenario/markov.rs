@@ -1,7 +1,7 @@
 //! The `measures.markov` section: the frame (a turning vessel that is not symmetric about
 //! its axis turns the cells with it), cell size, lag and windows, checked.
 
-use crate::geometry::symmetry::turns_into_itself;
+use crate::geometry::symmetry::looks_the_same_in_turn;
 use crate::measure::markov::{CELL_DIAMETERS, Frame};
 use crate::model::{GrainSet, MarkovSpec, Motion, Wall, WallShape};
 
@@ -15,26 +15,33 @@ type Result<T> = std::result::Result<T, ScenarioError>;
 /// within this fraction of its reach of itself (a 32-sided drum: 0.5%).
 const SYMMETRY_TOL: f64 = 0.02;
 
-/// The first turning wall: its index, whether it is a mesh that does not turn into
-/// itself, and its period at full speed (s).
+/// The first turning wall: its index, whether it is a vessel whose flow only repeats
+/// with its own turn, and its period at full speed (s).
+///
+/// Such a vessel is a turning mesh that is neither a body of revolution nor N-fold
+/// symmetric for N ≥ 4 (`geometry::symmetry`), in a scene where no other wall stays
+/// put: with a fixed wall (the vessel of an impeller, a ribbon's trough) the turning
+/// mesh is an impeller, and the lab is the frame.
 fn vessel(walls: &[Wall]) -> Option<(usize, bool, f64)> {
-    walls.iter().enumerate().find_map(|(k, w)| match w.motion {
+    let (k, point, axis, omega) = walls.iter().enumerate().find_map(|(k, w)| match w.motion {
         Some(Motion::Rotation {
             point,
             axis,
             omega_rad_s,
             ..
-        }) if omega_rad_s != 0.0 => {
-            let lopsided = match &w.shape {
-                WallShape::Mesh { mesh, .. } => {
-                    !turns_into_itself(mesh, point, axis, SYMMETRY_TOL * w.motion_reach())
-                }
-                _ => false,
-            };
-            Some((k, lopsided, 2.0 * std::f64::consts::PI / omega_rad_s.abs()))
-        }
+        }) if omega_rad_s != 0.0 => Some((k, point, axis, omega_rad_s)),
         _ => None,
-    })
+    })?;
+    let fixed_wall = walls.iter().any(|w| w.motion.is_none());
+    let w = &walls[k];
+    let lopsided = match &w.shape {
+        WallShape::Mesh { mesh, .. } => {
+            !fixed_wall
+                && !looks_the_same_in_turn(mesh, point, axis, SYMMETRY_TOL * w.motion_reach())
+        }
+        _ => false,
+    };
+    Some((k, lopsided, 2.0 * std::f64::consts::PI / omega.abs()))
 }
 
 /// The section, checked, with its defaults; None when absent.

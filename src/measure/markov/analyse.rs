@@ -8,7 +8,7 @@ use super::cells::{Frame, Grid, label};
 use super::chain::Chain;
 use super::checks::{self, Checks, CkTest, Timescale};
 use super::fit::{self, MIN_TRANSITIONS, Step};
-use super::predict::{Species, crossing, curve, lacey_sampled, mean_count};
+use super::predict::{Species, crossing, curve, lacey_sampled, mean_count, sampling_variance};
 use super::track::Track;
 use crate::math::Rng;
 
@@ -105,6 +105,8 @@ pub struct Analysis {
     pub lag: usize,
     /// How the lag was chosen.
     pub tau_from: &'static str,
+    /// Whether transitions start only at the reference's phase of the vessel's turn.
+    pub same_phase: bool,
     /// The fit window (s).
     pub fit_s: (f64, f64),
     /// The grid and the kept cubes (cell i is cube `kept[i]`).
@@ -150,9 +152,41 @@ fn window(track: &Track, from: f64, to: f64, dt: f64) -> Range<usize> {
     lo..hi.max(lo)
 }
 
-/// The lag's start samples inside `w`.
-fn starts(w: &Range<usize>, lag: usize) -> Range<usize> {
-    w.start..w.end.saturating_sub(lag).max(w.start)
+/// A start sample of a vessel-frame transition must lie within this fraction of a period
+/// of the reference's phase when the lag is a whole number of periods: the bed then sits
+/// in the same place in the vessel at both ends (±18° of turn changes its shape little,
+/// and gives 11 start samples a period at 50 outputs a period).
+pub const PHASE_BAND: f64 = 0.05;
+
+/// The labelled samples and which of them may start a transition.
+struct Data<'a> {
+    /// Cube of every particle at every sample.
+    keys: &'a [u64],
+    /// Particles.
+    n: usize,
+    /// Sample times (s).
+    times: &'a [f64],
+    /// (reference time, period) (s) when starts keep to the reference's phase.
+    phase: Option<(f64, f64)>,
+}
+
+impl Data<'_> {
+    /// The lag's start samples inside `w` (at the reference's phase, if kept to it).
+    fn starts(&self, w: &Range<usize>, lag: usize) -> Vec<usize> {
+        let all = w.start..w.end.saturating_sub(lag).max(w.start);
+        all.filter(|&k| {
+            self.phase.is_none_or(|(t0, period)| {
+                let turns = (self.times[k] - t0) / period;
+                (turns - turns.round()).abs() <= PHASE_BAND
+            })
+        })
+        .collect()
+    }
+
+    /// The moves over `lag` from the starts in `w`.
+    fn moves(&self, w: &Range<usize>, lag: usize) -> Vec<fit::Move> {
+        fit::moves(self.keys, self.n, self.starts(w, lag), lag)
+    }
 }
 
 fn bad(field: &'static str, value: f64, why: &str, fix: &str) -> MarkovError {
@@ -177,18 +211,16 @@ struct Fitted {
 
 /// A chain at `lag` over window `w` on the kept cells, with particle weights `weight`.
 fn chain_at(
-    keys: &[u64],
-    n: usize,
+    d: &Data<'_>,
     w: &Range<usize>,
     lag: usize,
     index: &HashMap<u64, u32>,
     weight: &[f64],
 ) -> Option<Fitted> {
-    let st = starts(w, lag);
-    if st.is_empty() {
+    if d.starts(w, lag).is_empty() {
         return None;
     }
-    let mv = fit::moves(keys, n, st, lag);
+    let mv = d.moves(w, lag);
     let (steps, lost) = fit::kept_steps(&mv, index, weight);
     let counts = fit::counts(index.len(), &steps, weight);
     Some(Fitted {
@@ -240,12 +272,38 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             ((t / dt).round().max(1.0) as usize, "given")
         }
         (None, Frame::Vessel, Some(p)) => ((p / dt).round().max(1.0) as usize, "one vessel period"),
-        (None, _, _) => (choose_lag(track, &keys, &w, o.cell_m), "implied timescales"),
+        (None, _, _) => {
+            let d = Data {
+                keys: &keys,
+                n,
+                times: &track.times,
+                phase: None,
+            };
+            (choose_lag(track, &d, &w), "implied timescales")
+        }
     };
     let tau_s = lag as f64 * dt;
+    // in the vessel frame a lag of whole periods keeps to the reference's phase
+    let phase = match (o.frame, o.period_s) {
+        (Frame::Vessel, Some(p))
+            if {
+                let turns = tau_s / p;
+                turns >= 0.5 && (turns - turns.round()).abs() * p <= 0.5 * dt
+            } =>
+        {
+            Some((track.times[0].max(o.t_ref), p))
+        }
+        _ => None,
+    };
+    let d = Data {
+        keys: &keys,
+        n,
+        times: &track.times,
+        phase,
+    };
     let volume = &track.volume;
     // the kept cells, from the window's moves at the lag
-    let mv = fit::moves(&keys, n, starts(&w, lag), lag);
+    let mv = d.moves(&w, lag);
     let kept = fit::select(&mv, MIN_TRANSITIONS);
     if kept.is_empty() {
         return Err(MarkovError::NoCells {
@@ -262,7 +320,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         counts,
         steps,
         lost: lost_share,
-    }) = chain_at(&keys, n, &w, lag, &index, volume)
+    }) = chain_at(&d, &w, lag, &index, volume)
     else {
         return Err(MarkovError::NoCells {
             moves: 0,
@@ -270,10 +328,12 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             to_s: to,
         });
     };
-    // occupancy and the mean count over the window
+    // occupancy and the mean count over the samples that start transitions (those of
+    // the reference's phase, if kept to it: the bed's place in the vessel there)
     let mut occupancy = vec![0.0; nc];
     let mut n_bar = 0.0;
-    for k in w.clone() {
+    let sampled = d.starts(&w, lag);
+    for &k in &sampled {
         let c = &cells[k * n..(k + 1) * n];
         for (p, &ci) in c.iter().enumerate() {
             if ci != super::cells::NONE {
@@ -282,8 +342,10 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         }
         n_bar += mean_count(c, nc);
     }
-    occupancy.iter_mut().for_each(|x| *x /= w.len() as f64);
-    n_bar /= w.len() as f64;
+    occupancy
+        .iter_mut()
+        .for_each(|x| *x /= sampled.len() as f64);
+    n_bar /= sampled.len() as f64;
     // the reference state
     let k_ref = track
         .times
@@ -292,6 +354,9 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     let t0 = track.times[k_ref];
     let at = |k: usize| &cells[k * n..(k + 1) * n];
     let s0 = Species::of_sample(nc, at(k_ref), volume, &track.tracer);
+    let sq = Species::of_sample_pow(nc, at(k_ref), volume, &track.tracer, 2);
+    let pi = chain.stationary();
+    let v_mean = volume.iter().sum::<f64>() / n.max(1) as f64;
     let total_v: f64 = (0..n)
         .filter(|&p| !track.sample(k_ref)[p][0].is_nan())
         .map(|p| volume[p])
@@ -302,7 +367,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     let max_steps = ((MAX_UNTIL_S / tau_s).ceil() as usize).max(1);
     let horizon = |until: f64| (((until - t0) / tau_s).ceil().max(1.0) as usize).min(max_steps);
     let track_steps = horizon(t_end);
-    let (central, until) = match o.until_s {
+    let (central, until, sampling) = match o.until_s {
         Some(u) => {
             if !above(u, t0) {
                 return Err(bad(
@@ -313,20 +378,26 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
                 ));
             }
             let u = u.min(t0 + MAX_UNTIL_S * 10.0);
-            (curve(&chain, &s0, n_bar, horizon(u)), u)
+            let sampling = sampling_variance(&chain, (&s0, &sq), &pi, v_mean, horizon(u));
+            (curve(&chain, &s0, n_bar, &sampling), u, sampling)
         }
         None => {
-            let c = curve(&chain, &s0, n_bar, max_steps);
+            let sampling = sampling_variance(&chain, (&s0, &sq), &pi, v_mean, max_steps);
+            let c = curve(&chain, &s0, n_bar, &sampling);
             let mt = crossing(&c, t0, tau_s, o.threshold);
             let until = mt.map_or(t0 + MAX_UNTIL_S, |t| (t0 + 2.0 * (t - t0)).max(t_end));
-            let keep = horizon(until).max(track_steps);
-            (c[..=keep.min(c.len() - 1)].to_vec(), until)
+            let keep = horizon(until).max(track_steps).min(c.len() - 1);
+            (c[..=keep].to_vec(), until, sampling[..=keep].to_vec())
         }
     };
     let steps_n = central.len() - 1;
     let mixing_time_s = crossing(&central, t0, tau_s, o.threshold);
     // the band: bootstrap over particles
-    let start = Start { s0: &s0, n_bar };
+    let start = Start {
+        s0: &s0,
+        n_bar,
+        sampling: &sampling,
+    };
     let band = bootstrap(o, nc, &steps, volume, &start, steps_n);
     let pct = |k: usize, q: f64| -> Option<f64> {
         let mut v: Vec<f64> = band.iter().filter_map(|c| c[k]).collect();
@@ -361,8 +432,12 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             }
         })
         .collect();
-    let dem_all: Vec<(f64, Option<f64>)> =
-        (k_ref..m).map(|k| (track.times[k], dem_at(k))).collect();
+    // every sample, or those of the reference's phase (the chain's cells are where the
+    // bed is at that phase)
+    let dem_all: Vec<(f64, Option<f64>)> = (k_ref..m)
+        .filter(|&k| phase.is_none() || (k - k_ref) % lag == 0)
+        .map(|k| (track.times[k], dem_at(k)))
+        .collect();
     let mixing_time_dem_s = stays_above(&dem_all, o.threshold);
     let diffs: Vec<f64> = rows
         .iter()
@@ -376,14 +451,13 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     let check_steps = track_steps
         .max(horizon(mixing_time_s.unwrap_or(t_end)))
         .min(steps_n.max(1));
-    let pi = chain.stationary();
     let mut ck = Vec::new();
     let mut ts = vec![Timescale {
         lag_s: tau_s,
         timescale_s,
     }];
     for k in 2..=4 {
-        let Some(Fitted { chain: pk, .. }) = chain_at(&keys, n, &w, k * lag, &index, volume) else {
+        let Some(Fitted { chain: pk, .. }) = chain_at(&d, &w, k * lag, &index, volume) else {
             break;
         };
         let delta = checks::delta_m(&pk, &chain, k, &s0, n_bar, check_steps.div_ceil(k));
@@ -400,8 +474,8 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     }
     let mid = w.start + w.len() / 2;
     let halves = (
-        chain_at(&keys, n, &(w.start..mid), lag, &index, volume),
-        chain_at(&keys, n, &(mid..w.end), lag, &index, volume),
+        chain_at(&d, &(w.start..mid), lag, &index, volume),
+        chain_at(&d, &(mid..w.end), lag, &index, volume),
     );
     let stationarity_delta_m = match halves {
         (Some(a), Some(b)) => Some(checks::delta_m(
@@ -428,6 +502,12 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             100.0 * coverage
         ));
     }
+    if let Some(r) = rms_vs_dem.filter(|&r| r > checks::MAX_DELTA_M) {
+        warnings.push(format!(
+            "the prediction departs from the DEM's own index on the same cells by an RMS of {r:.3} over the run (more than {})",
+            checks::MAX_DELTA_M
+        ));
+    }
     if mixing_time_s.is_none() {
         warnings.push(format!(
             "the predicted index does not reach {} by {until:.4} s",
@@ -440,6 +520,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         tau_s,
         lag,
         tau_from,
+        same_phase: phase.is_some(),
         fit_s: (from, to),
         grid,
         kept,
@@ -486,10 +567,13 @@ fn stays_above(series: &[(f64, Option<f64>)], threshold: f64) -> Option<f64> {
     since
 }
 
-/// Where a prediction starts: the species volumes per cell and the mean count.
+/// Where a prediction starts: the species volumes per cell, the mean count, and the
+/// sampling variance of the central chain at each step (a resample's own would differ in
+/// the second order only).
 struct Start<'a> {
     s0: &'a Species,
     n_bar: f64,
+    sampling: &'a [f64],
 }
 
 /// Curves of `o.bootstrap` chains over `nc` cells, each fitted to a resample of the
@@ -513,7 +597,7 @@ fn bootstrap(
                 w[p] += volume[p];
             }
             let c = Chain::from_counts(&fit::counts(nc, steps, &w));
-            curve(&c, s0, n_bar, horizon)
+            curve(&c, s0, n_bar, &start.sampling[..=horizon])
         })
         .collect()
 }
@@ -521,8 +605,7 @@ fn bootstrap(
 /// The lab frame's default lag: the smallest of 1, 2, 3, 4, 6, 8, 12, … samples whose
 /// implied timescale is within 10% of the one at twice the lag (it has levelled off);
 /// the largest tried if none is (the checks then say so).
-fn choose_lag(track: &Track, keys: &[u64], w: &Range<usize>, _cell_m: f64) -> usize {
-    let n = track.len();
+fn choose_lag(track: &Track, d: &Data<'_>, w: &Range<usize>) -> usize {
     let dt = track.interval().unwrap_or(1.0);
     let mut lags = vec![1usize, 2, 3, 4];
     while let Some(&l) = lags.last() {
@@ -533,13 +616,12 @@ fn choose_lag(track: &Track, keys: &[u64], w: &Range<usize>, _cell_m: f64) -> us
         lags.push(next);
     }
     let at = |lag: usize| -> Option<f64> {
-        let mv = fit::moves(keys, n, starts(w, lag), lag);
-        let kept = fit::select(&mv, MIN_TRANSITIONS);
+        let kept = fit::select(&d.moves(w, lag), MIN_TRANSITIONS);
         if kept.len() < 2 {
             return None;
         }
         let index = fit::index_of(&kept);
-        let f = chain_at(keys, n, w, lag, &index, &track.volume)?;
+        let f = chain_at(d, w, lag, &index, &track.volume)?;
         Some(checks::implied_timescale(&f.chain, lag as f64 * dt))
     };
     let mut best = 1;

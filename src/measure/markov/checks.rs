@@ -20,7 +20,7 @@ use super::predict::{Species, lacey_expected};
 /// Largest Lacey difference between two predictions a check passes with.
 pub const MAX_DELTA_M: f64 = 0.05;
 /// Largest relative change of the implied timescale over the lags tested.
-pub const MAX_TIMESCALE_DRIFT: f64 = 0.2;
+pub const MAX_TIMESCALE_DRIFT: f64 = 0.1;
 
 /// One Chapman–Kolmogorov comparison.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

@@ -13,7 +13,6 @@
 //! the weight so dropped is reported.
 
 use std::collections::HashMap;
-use std::ops::Range;
 
 use super::cells::NONE;
 
@@ -24,7 +23,12 @@ pub const MIN_TRANSITIONS: usize = 20;
 pub type Move = (u32, u64, u64);
 
 /// The moves of every particle present at both ends, for start samples `starts`.
-pub fn moves(keys: &[u64], n: usize, starts: Range<usize>, lag: usize) -> Vec<Move> {
+pub fn moves(
+    keys: &[u64],
+    n: usize,
+    starts: impl IntoIterator<Item = usize>,
+    lag: usize,
+) -> Vec<Move> {
     let mut out = Vec::new();
     for k in starts {
         let (a, b) = (

@@ -6,11 +6,23 @@
 //! σ₀² = p(1 − p), σ_r² = p(1 − p)/n̄ with n̄ the mean number of particles in an occupied
 //! cell — the same σ₀², σ_r² as `measure::mixing` (the occupancy-weighted mean of the
 //! binomial variance p(1 − p)/n_i is exactly p(1 − p)/n̄). M = (σ₀² − σ²)/(σ₀² − σ_r²).
+//!
 //! A chain predicts *expected* concentrations, without the scatter of a finite sample of
-//! particles, so σ² of a prediction alone tends to 0 and M to above 1: the prediction
-//! adds σ_r² back to σ² (a random state then gives M = 1, as a sampled one does on
-//! average). The DEM's own index on the same cells ([`lacey_sampled`]) is computed
-//! without it.
+//! particles, so σ² of the expectations alone tends to 0 and M to above 1. The scatter is
+//! added back ([`sampling_variance`]): each particle moves on its own, from its start
+//! cell c to cell i after k steps with probability q_ci = (P^k)_ci, so the tracer volume
+//! in cell i has the variance Var A_i = Σ_c a2_c q_ci (1 − q_ci) (a2_c: the start cell's
+//! sum of squared tracer volumes; the same for the rest), and the concentration x_i the
+//! variance ((1 − x_i)² Var A_i + x_i² Var B_i)/o_i². A cell enters the DEM's index only
+//! when a particle is in it, so its share of the scatter is weighted by the chance that it
+//! is occupied, 1 − e^{−λ_i} for an expected count λ_i = o_i / v̄ (Poisson; v̄ the mean
+//! particle volume): without it, the many cells of a turning vessel that hold a particle
+//! only now and then would each add a full binomial variance, and the predicted index
+//! would level off far below the DEM's. At the start (q = identity) the scatter is 0: the
+//! prediction starts from the DEM's own index; once the rows of P^k have reached the
+//! stationary distribution in well-filled cells it is σ_r² — the simpler rule of adding
+//! σ_r² back holds there, and only there. [`lacey_expected`] keeps that simpler rule for
+//! the self-checks, which compare two predictions.
 
 use super::cells::NONE;
 use super::chain::Chain;
@@ -26,8 +38,15 @@ pub struct Species {
 
 impl Species {
     /// The volumes of the particles of one sample (`cells[p]`, [`NONE`] outside the
-    /// chain) over `n_cells` cells.
-    pub fn of_sample(n_cells: usize, cells: &[u32], volume: &[f64], tracer: &[bool]) -> Self {
+    /// chain) over `n_cells` cells, each raised to the power `pow` (1: volumes; 2: the
+    /// squares the sampling variance needs).
+    pub fn of_sample_pow(
+        n_cells: usize,
+        cells: &[u32],
+        volume: &[f64],
+        tracer: &[bool],
+        pow: i32,
+    ) -> Self {
         let mut s = Species {
             a: vec![0.0; n_cells],
             b: vec![0.0; n_cells],
@@ -35,10 +54,15 @@ impl Species {
         for ((&c, &v), &t) in cells.iter().zip(volume).zip(tracer) {
             if c != NONE {
                 let side = if t { &mut s.a } else { &mut s.b };
-                side[c as usize] += v;
+                side[c as usize] += v.powi(pow);
             }
         }
         s
+    }
+
+    /// [`Self::of_sample_pow`] of the volumes.
+    pub fn of_sample(n_cells: usize, cells: &[u32], volume: &[f64], tracer: &[bool]) -> Self {
+        Self::of_sample_pow(n_cells, cells, volume, tracer, 1)
     }
 
     /// One step of the chain.
@@ -90,10 +114,89 @@ fn variances(s: &Species, n_bar: f64) -> Option<(f64, f64, f64)> {
     Some((var, s0, s0 / n_bar))
 }
 
-/// Lacey's index of a predicted state (σ_r² added back: see the module doc).
+/// Lacey's index of a predicted state with σ_r² added back (the self-checks' rule: see
+/// the module doc).
 pub fn lacey_expected(s: &Species, n_bar: f64) -> Option<f64> {
     let (var, s0, sr) = variances(s, n_bar)?;
     Some((s0 - (var + sr)) / (s0 - sr))
+}
+
+/// Lacey's index of a predicted state with its sampling variance `sampling` added.
+pub fn lacey_predicted(s: &Species, n_bar: f64, sampling: f64) -> Option<f64> {
+    let (var, s0, sr) = variances(s, n_bar)?;
+    Some((s0 - (var + sampling)) / (s0 - sr))
+}
+
+/// Work (multiply-adds) the exact sampling variance may take before the rows of P^k are
+/// taken as converged to π: a second or so.
+const SAMPLING_WORK: f64 = 3e8;
+
+/// The occupancy-weighted sampling variance Σ_i (o_i/O) var(x_i) (1 − e^{−o_i/v̄}) after
+/// 0, 1, …, `steps` steps from `s0` (volumes) and `sq` (squared volumes) per start cell;
+/// `pi` the stationary distribution, `v_mean` the mean particle volume (see the module
+/// doc).
+pub fn sampling_variance(
+    chain: &Chain,
+    (s0, sq): (&Species, &Species),
+    pi: &[f64],
+    v_mean: f64,
+    steps: usize,
+) -> Vec<f64> {
+    let nc = chain.len();
+    let starts: Vec<usize> = (0..nc).filter(|&c| s0.a[c] + s0.b[c] > 0.0).collect();
+    // rows of P^k for the occupied start cells, until they reach π
+    let mut q: Vec<Vec<f64>> = starts
+        .iter()
+        .map(|&c| {
+            let mut r = vec![0.0; nc];
+            r[c] = 1.0;
+            r
+        })
+        .collect();
+    let per_step = (starts.len() * chain.p.len()).max(1) as f64;
+    let mut converged = false;
+    let (mut mean, mut sqr) = (s0.clone(), sq.clone());
+    let total_a2: f64 = sq.a.iter().sum();
+    let total_b2: f64 = sq.b.iter().sum();
+    let mut out = Vec::with_capacity(steps + 1);
+    let mut tmp = vec![0.0; nc];
+    for k in 0..=steps {
+        if k > 0 {
+            mean = mean.step(chain);
+            sqr = sqr.step(chain);
+            if !converged {
+                let mut far: f64 = 0.0;
+                for r in q.iter_mut() {
+                    chain.step_into(r, &mut tmp);
+                    std::mem::swap(r, &mut tmp);
+                    far = far.max(r.iter().zip(pi).map(|(x, y)| (x - y).abs()).sum());
+                }
+                converged = far < 1e-4 || per_step * k as f64 > SAMPLING_WORK;
+            }
+        }
+        let occupied: f64 = mean.a.iter().sum::<f64>() + mean.b.iter().sum::<f64>();
+        let mut v = 0.0;
+        for i in 0..nc {
+            let o = mean.a[i] + mean.b[i];
+            if o <= 0.0 {
+                continue;
+            }
+            let (qa2, qb2) = if converged {
+                (pi[i] * pi[i] * total_a2, pi[i] * pi[i] * total_b2)
+            } else {
+                starts.iter().zip(&q).fold((0.0, 0.0), |(x, y), (&c, r)| {
+                    let q2 = r[i] * r[i];
+                    (x + sq.a[c] * q2, y + sq.b[c] * q2)
+                })
+            };
+            let (va, vb) = ((sqr.a[i] - qa2).max(0.0), (sqr.b[i] - qb2).max(0.0));
+            let x = mean.a[i] / o;
+            let occupied = -(-o / v_mean).exp_m1();
+            v += ((1.0 - x).powi(2) * va + x * x * vb) / o * occupied;
+        }
+        out.push(if occupied > 0.0 { v / occupied } else { 0.0 });
+    }
+    out
 }
 
 /// Lacey's index of a sampled (DEM) state on the chain's cells.
@@ -102,18 +205,20 @@ pub fn lacey_sampled(s: &Species, n_bar: f64) -> Option<f64> {
     Some((s0 - var) / (s0 - sr))
 }
 
-/// The predicted index after 0, 1, …, `steps` steps of the chain from `s0`.
-pub fn curve(chain: &Chain, s0: &Species, n_bar: f64, steps: usize) -> Vec<Option<f64>> {
-    let mut out = Vec::with_capacity(steps + 1);
+/// The predicted index after 0, 1, …, `sampling.len() − 1` steps of the chain from
+/// `s0`, with the sampling variance of each step (see [`sampling_variance`]).
+pub fn curve(chain: &Chain, s0: &Species, n_bar: f64, sampling: &[f64]) -> Vec<Option<f64>> {
+    let mut out = Vec::with_capacity(sampling.len());
     let mut s = s0.clone();
     let (mut a2, mut b2) = (vec![0.0; chain.len()], vec![0.0; chain.len()]);
-    out.push(lacey_expected(&s, n_bar));
-    for _ in 0..steps {
-        chain.step_into(&s.a, &mut a2);
-        chain.step_into(&s.b, &mut b2);
-        std::mem::swap(&mut s.a, &mut a2);
-        std::mem::swap(&mut s.b, &mut b2);
-        out.push(lacey_expected(&s, n_bar));
+    for (k, &v) in sampling.iter().enumerate() {
+        if k > 0 {
+            chain.step_into(&s.a, &mut a2);
+            chain.step_into(&s.b, &mut b2);
+            std::mem::swap(&mut s.a, &mut a2);
+            std::mem::swap(&mut s.b, &mut b2);
+        }
+        out.push(lacey_predicted(&s, n_bar, v));
     }
     out
 }

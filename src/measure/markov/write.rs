@@ -23,6 +23,9 @@ pub struct Report {
     pub tau_s: f64,
     /// See `tau_s`.
     pub tau_from: &'static str,
+    /// Transitions start only within ±5% of a period of the reference's phase (a lag of
+    /// whole periods in the vessel frame).
+    pub same_phase: bool,
     /// Fit window (s).
     pub fit_window_s: [f64; 2],
     /// Share of the volume at the reference time inside the kept cells.
@@ -56,6 +59,7 @@ pub fn report(a: &Analysis) -> Report {
         cells: a.kept.len(),
         tau_s: a.tau_s,
         tau_from: a.tau_from,
+        same_phase: a.same_phase,
         fit_window_s: [a.fit_s.0, a.fit_s.1],
         coverage: a.coverage,
         lost_share: a.lost_share,

@@ -26,6 +26,9 @@ if [ -z "${MIXDEM:-}" ]; then
   MIXDEM=$root/target/release/mixdem
 fi
 mkdir -p "$runs" "$here/fits"
+# each case's default frame (tests/markov_run.rs checks them), given explicitly so that a
+# run recorded by an earlier binary is refitted in the frame the scenario now gets
+declare -A frame=([drum]=lab [v_blender]=vessel [flat_blade]=lab)
 status() { python3 -c "import json,sys; print(json.load(open(sys.argv[1])).get('status',''))" "$1" 2>/dev/null || true; }
 for c in $cases; do
   dir=$runs/${c}_long
@@ -33,7 +36,9 @@ for c in $cases; do
     echo "running $c (compare/markov/${c}_long.json) ..."
     "$MIXDEM" run "$here/${c}_long.json" --out "$dir" --threads "$threads" --quiet
   fi
-  "$MIXDEM" markov "$dir" --out "$here/fits/${c}_full" > /dev/null 2>&1 || true
+  "$MIXDEM" markov "$dir" --frame "${frame[$c]}" --out "$here/fits/${c}_full" > /dev/null 2>&1 || true
+  # the cost of predicting an hour of mixing (report.markov.timing.predict_s)
+  "$MIXDEM" markov "$dir" --frame "${frame[$c]}" --until 3600 --out "$here/fits/${c}_hour" > /dev/null 2>&1 || true
   # the window: a third of the DEM's own time to M = 0.8 on the full fit's cells
   fit=$(python3 - "$here/fits/${c}_full/markov.json" "$dir/run.json" <<'PY'
 import json, sys
@@ -44,7 +49,7 @@ print(f"{t0},{t0 + (t - t0) / 3:.4f}" if t else "")
 PY
 )
   if [ -n "$fit" ]; then
-    "$MIXDEM" markov "$dir" --fit "$fit" --out "$here/fits/${c}_third" > /dev/null 2>&1 || true
+    "$MIXDEM" markov "$dir" --frame "${frame[$c]}" --fit "$fit" --out "$here/fits/${c}_third" > /dev/null 2>&1 || true
     # a vessel frame needs a window of at least one period: the lab frame on the same window
     if python3 -c "import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))['frame']=='vessel' else 1)" "$here/fits/${c}_full/markov.json"; then
       "$MIXDEM" markov "$dir" --fit "$fit" --frame lab --out "$here/fits/${c}_third_lab" > /dev/null 2>&1 || true
@@ -56,13 +61,18 @@ import json, os, sys
 fits, out, cases = sys.argv[1], sys.argv[2], sys.argv[3:]
 rows = []
 for c in cases:
-    for kind in ("full", "third", "third_lab"):
+    for kind in ("full", "third", "third_lab", "hour"):
         p = os.path.join(fits, f"{c}_{kind}", "markov.json")
         if not os.path.exists(p):
             if kind == "third":
                 rows.append(f"{c:11s} {kind:9s} no fit (see the fit's error)")
             continue
         m = json.load(open(p))
+        if kind == "hour":
+            t = m["timing"]
+            rows.append(f"{c:11s} {kind:9s} predicting to 3600 s: {t['predict_s']:.3f} s "
+                        f"(fit {t['fit_s']:.2f} s, bootstrap {t['bootstrap_s']:.2f} s, checks {t['checks_s']:.2f} s; wall clock)")
+            continue
         t0 = m["fit_window_s"][0]
         tp, td = m["mixing_time_predicted_s"], m["mixing_time_dem_s"]
         err = f"{100 * ((tp - t0) / (td - t0) - 1):+6.1f}%" if tp and td else "   n/a"

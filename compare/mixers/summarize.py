@@ -3,6 +3,12 @@ the run (the walls' mean power, the contacts' mean dissipation and the bed's ene
 the first is the sum of the other two), Lacey's index at the end and the mixing time, and for drums the
 Froude number and the dynamic angle of repose. Reads the run folders given.
 
+Where a run fitted the Markov mixing model (measures.markov), the columns of its report
+(markov.json, a refit by `mixdem markov`, where present; else run.json's report.markov)
+follow: the predicted mixing time with its bootstrap band, the DEM's on the model's cells,
+the RMS difference of the two indices, whether the Chapman-Kolmogorov tests passed, and
+the number of warnings.
+
 Usage: python3 compare/mixers/summarize.py RUN_DIR... > compare/mixers/summary.csv
 """
 import csv
@@ -16,9 +22,30 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
+dirs = list(map(Path, sys.argv[1:]))
+markov = any("markov" in json.load(open(d / "run.json"))["report"] for d in dirs)
 print("run,grains,wall_s,t_end_s,window_s,wall_power_W,dissipation_W,dissipation_vs_power_pct,"
-      "energy_change_W,lacey_end,mixing_time_s,froude,angle_deg")
-for d in map(Path, sys.argv[1:]):
+      "energy_change_W,lacey_end,mixing_time_s,froude,angle_deg"
+      + (",markov_frame,markov_tau_s,mixing_time_predicted_s,predicted_low_s,predicted_high_s,"
+         "mixing_time_dem_same_cells_s,markov_rms_vs_dem,markov_ck,markov_warnings" if markov else ""))
+
+
+def opt(v, f="%.2f"):
+    return "" if v is None else f % v
+
+
+def markov_columns(rep, d):
+    m = json.load(open(d / "markov.json")) if (d / "markov.json").exists() else rep.get("markov")
+    if m is None or "error" in m:
+        return ",,,,,,,," + ("error" if m else "")
+    ck = m["checks"]["chapman_kolmogorov"]
+    verdict = ("pass" if all(c["pass"] for c in ck) else "fail") if ck else "n/a"
+    lo, hi = m["mixing_time_band_s"]
+    return (f",{m['frame']},{m['tau_s']:.3f},{opt(m['mixing_time_predicted_s'])},{opt(lo)},{opt(hi)},"
+            f"{opt(m['mixing_time_dem_s'])},{opt(m['rms_vs_dem'], '%.3f')},{verdict},{len(m['warnings'])}")
+
+
+for d in dirs:
     run = json.load(open(d / "run.json"))
     rep = run["report"]
     t_end = rep["time_s"]
@@ -41,4 +68,5 @@ for d in map(Path, sys.argv[1:]):
     mt = rep.get("mixing_time_s")
     print(f"{d.name},{run['counts']['grains']},{rep['wall_s']:.0f},{t_end:.2f},{t_end - t0:.2f},"
           f"{p:.4g},{dis:.4g},{100 * (dis / p - 1):+.2f},{de:+.3g},{float(lacey):.3f},"
-          f"{'' if mt is None else '%.2f' % mt},{fr and '%.3f' % float(fr)},{angle}")
+          f"{'' if mt is None else '%.2f' % mt},{fr and '%.3f' % float(fr)},{angle}"
+          + (markov_columns(rep, d) if markov else ""))

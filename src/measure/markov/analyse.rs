@@ -142,6 +142,8 @@ pub struct Analysis {
     pub checks: Checks,
     /// Warnings (failed checks, a band that is too wide, …).
     pub warnings: Vec<String>,
+    /// Where the time went.
+    pub timing: Timing,
 }
 
 /// Samples whose times lie in [from, to] (within a hundredth of an interval).
@@ -262,6 +264,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         ));
     }
     let w = window(track, from, to, dt);
+    let clock = std::time::Instant::now();
     let (grid, keys) = label(track, o.frame, o.cell_m);
     // the lag
     let (lag, tau_from) = match (o.tau_s, o.frame, o.period_s) {
@@ -367,6 +370,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     let max_steps = ((MAX_UNTIL_S / tau_s).ceil() as usize).max(1);
     let horizon = |until: f64| (((until - t0) / tau_s).ceil().max(1.0) as usize).min(max_steps);
     let track_steps = horizon(t_end);
+    let fit_done = clock.elapsed().as_secs_f64();
     let (central, until, sampling) = match o.until_s {
         Some(u) => {
             if !above(u, t0) {
@@ -378,12 +382,13 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
                 ));
             }
             let u = u.min(t0 + MAX_UNTIL_S * 10.0);
-            let sampling = sampling_variance(&chain, (&s0, &sq), &pi, v_mean, horizon(u));
-            (curve(&chain, &s0, n_bar, &sampling), u, sampling)
+            let (sampling, c) =
+                sampling_variance(&chain, (&s0, &sq), (&pi, v_mean, n_bar), horizon(u));
+            (c, u, sampling)
         }
         None => {
-            let sampling = sampling_variance(&chain, (&s0, &sq), &pi, v_mean, max_steps);
-            let c = curve(&chain, &s0, n_bar, &sampling);
+            let (sampling, c) =
+                sampling_variance(&chain, (&s0, &sq), (&pi, v_mean, n_bar), max_steps);
             let mt = crossing(&c, t0, tau_s, o.threshold);
             let until = mt.map_or(t0 + MAX_UNTIL_S, |t| (t0 + 2.0 * (t - t0)).max(t_end));
             let keep = horizon(until).max(track_steps).min(c.len() - 1);
@@ -391,6 +396,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         }
     };
     let steps_n = central.len() - 1;
+    let predict_done = clock.elapsed().as_secs_f64();
     let mixing_time_s = crossing(&central, t0, tau_s, o.threshold);
     // the band: bootstrap over particles
     let start = Start {
@@ -398,9 +404,16 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         n_bar,
         sampling: &sampling,
     };
-    let band = bootstrap(o, nc, &steps, volume, &start, steps_n);
+    // to twice the mixing time (at least the track's end): a band an hour long would cost
+    // the bootstrap's chains as many steps, for curves that have long settled
+    let band_until = mixing_time_s.map_or(t_end, |t| (t0 + 2.0 * (t - t0)).max(t_end));
+    let band_n = steps_n.min(horizon(band_until));
+    let band = bootstrap(o, nc, &steps, volume, &start, band_n);
     let pct = |k: usize, q: f64| -> Option<f64> {
-        let mut v: Vec<f64> = band.iter().filter_map(|c| c[k]).collect();
+        let mut v: Vec<f64> = band
+            .iter()
+            .filter_map(|c| c.get(k).copied().flatten())
+            .collect();
         if v.is_empty() {
             return None;
         }
@@ -412,6 +425,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         .map(|c| crossing(c, t0, tau_s, o.threshold))
         .collect();
     let mixing_time_band_s = percentile_pair(&times_band);
+    let band_done = clock.elapsed().as_secs_f64();
     // the DEM on the same cells
     let dem_at = |k: usize| {
         let c = at(k);
@@ -495,6 +509,12 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         stationarity_pass: stationarity_delta_m.map(|d| d <= checks::MAX_DELTA_M),
         stationarity_delta_m,
     };
+    let timing = Timing {
+        fit_s: fit_done,
+        predict_s: predict_done - fit_done,
+        bootstrap_s: band_done - predict_done,
+        checks_s: clock.elapsed().as_secs_f64() - band_done,
+    };
     let mut warnings = checks.warnings();
     if coverage < 0.9 {
         warnings.push(format!(
@@ -538,7 +558,21 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
         rms_vs_dem,
         checks,
         warnings,
+        timing,
     })
+}
+
+/// Where a fit's time went (s of wall clock).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Timing {
+    /// Cells, moves, counts and the chain.
+    pub fit_s: f64,
+    /// The central prediction to the horizon, its scatter included.
+    pub predict_s: f64,
+    /// The bootstrap's chains and curves.
+    pub bootstrap_s: f64,
+    /// |λ₂|, the Chapman–Kolmogorov, timescale and stationarity checks.
+    pub checks_s: f64,
 }
 
 /// The 5th and 95th percentiles of the values that exist (a missing one counts as later
@@ -588,6 +622,7 @@ fn bootstrap(
 ) -> Vec<Vec<Option<f64>>> {
     let (s0, n_bar) = (start.s0, start.n_bar);
     let n = volume.len();
+    let pairs = fit::Pairs::new(nc, steps);
     let mut rng = Rng::new(o.seed);
     (0..o.bootstrap)
         .map(|_| {
@@ -596,7 +631,7 @@ fn bootstrap(
                 let p = ((rng.uniform() * n as f64) as usize).min(n - 1);
                 w[p] += volume[p];
             }
-            let c = Chain::from_counts(&fit::counts(nc, steps, &w));
+            let c = Chain::from_counts(&pairs.counts(&w));
             curve(&c, s0, n_bar, &start.sampling[..=horizon])
         })
         .collect()
@@ -624,13 +659,16 @@ fn choose_lag(track: &Track, d: &Data<'_>, w: &Range<usize>) -> usize {
         let f = chain_at(d, w, lag, &index, &track.volume)?;
         Some(checks::implied_timescale(&f.chain, lag as f64 * dt))
     };
+    // each lag's timescale once (the one at 2l is needed again as l grows)
+    let mut seen: HashMap<usize, Option<f64>> = HashMap::new();
+    let mut ts = |l: usize| *seen.entry(l).or_insert_with(|| at(l));
     let mut best = 1;
     for &l in &lags {
         if 2 * l > w.len() {
             break;
         }
         best = l;
-        if let (Some(a), Some(b)) = (at(l), at(2 * l))
+        if let (Some(a), Some(b)) = (ts(l), ts(2 * l))
             && (b / a - 1.0).abs() <= 0.1
         {
             return l;

@@ -12,9 +12,13 @@ pub struct Chain {
     pub p: Vec<f64>,
 }
 
-/// Above this many cells |λ₂| comes from a power iteration instead of the dense Schur
-/// form (whose cost grows as n³: 1,500 cells take about a second).
-const DENSE_MAX: usize = 1500;
+/// Above this many cells |λ₂| comes from a subspace iteration instead of the dense Schur
+/// form, whose cost grows as n³ (1,300 cells: seconds per call, and a fit makes several).
+const DENSE_MAX: usize = 200;
+
+/// Vectors of the subspace iteration: enough that the Ritz values of a complex pair and
+/// of close eigenvalues separate (the error falls as |λ_{b+2}/λ₂|^k).
+const BLOCK: usize = 8;
 
 impl Chain {
     /// P_ij = C_ij / Σ_j C_ij from weighted counts, given as sorted rows of
@@ -113,7 +117,45 @@ impl Chain {
         {
             return l;
         }
-        self.lambda2_power()
+        self.lambda2_subspace()
+            .unwrap_or_else(|| self.lambda2_power())
+    }
+
+    /// By subspace iteration on the zero-sum row vectors (which P keeps zero-sum and on
+    /// which it has every eigenvalue but λ₁ = 1) with Rayleigh–Ritz: V ← orth(V P), then
+    /// the largest modulus of the eigenvalues of H = V P Vᵀ (b × b), until it changes by
+    /// less than 1e-12 between checks.
+    fn lambda2_subspace(&self) -> Option<f64> {
+        let n = self.len();
+        let b = BLOCK.min(n - 1);
+        let mut v: Vec<Vec<f64>> = (0..b)
+            .map(|r| {
+                (0..n)
+                    .map(|i| (((i + 1) * (2 * r + 3) * 7919) % 1013) as f64 - 506.0)
+                    .collect()
+            })
+            .collect();
+        orthonormal_zero_sum(&mut v);
+        let mut last = f64::NAN;
+        for it in 1..=5000 {
+            let w: Vec<Vec<f64>> = v.iter().map(|r| self.step(r)).collect();
+            if it % 25 == 0 {
+                let h = nalgebra::DMatrix::from_fn(b, b, |r, c| dot(&w[r], &v[c]));
+                let schur = nalgebra::linalg::Schur::try_new(h, 1e-14, 10_000)?;
+                let top = schur
+                    .complex_eigenvalues()
+                    .iter()
+                    .map(|z| z.norm())
+                    .fold(0.0, f64::max);
+                if (top - last).abs() < 1e-12 {
+                    return Some(top);
+                }
+                last = top;
+            }
+            v = w;
+            orthonormal_zero_sum(&mut v);
+        }
+        last.is_finite().then_some(last)
     }
 
     /// From the eigenvalues of the dense matrix (real Schur form).
@@ -172,6 +214,36 @@ impl Chain {
     }
 }
 
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Make the rows zero-sum and orthonormal (modified Gram–Schmidt, twice for accuracy); a
+/// row that vanishes is replaced by a fresh direction.
+fn orthonormal_zero_sum(v: &mut [Vec<f64>]) {
+    let n = v.first().map_or(0, Vec::len);
+    for k in 0..v.len() {
+        for _ in 0..2 {
+            let mean = v[k].iter().sum::<f64>() / n as f64;
+            v[k].iter_mut().for_each(|x| *x -= mean);
+            for j in 0..k {
+                let d = dot(&v[k], &v[j]);
+                let (head, tail) = v.split_at_mut(k);
+                tail[0]
+                    .iter_mut()
+                    .zip(&head[j])
+                    .for_each(|(x, y)| *x -= d * y);
+            }
+        }
+        let l = dot(&v[k], &v[k]).sqrt();
+        if l > 1e-300 {
+            v[k].iter_mut().for_each(|x| *x /= l);
+        } else {
+            v[k] = (0..n).map(|i| if i == k { 1.0 } else { 0.0 }).collect();
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,7 +272,41 @@ mod tests {
         let power = c.lambda2_power();
         // a complex pair of equal modulus: the geometric mean converges slowly
         assert!((power - exact).abs() < 1e-3 * exact, "{power} vs {exact}");
+        let sub = c.lambda2_subspace().expect("converges");
+        assert!((sub - exact).abs() < 1e-9, "{sub} vs {exact}");
         let pi = c.stationary();
         assert!(pi.iter().all(|&x| (x - 1.0 / n as f64).abs() < 1e-9));
+    }
+
+    #[test]
+    fn the_subspace_iteration_agrees_with_the_dense_form_on_a_random_chain() {
+        let mut rng = crate::math::Rng::new(9);
+        let n = 150;
+        let rows: Vec<Vec<(u32, f64)>> = (0..n)
+            .map(|i| {
+                let mut r: Vec<(u32, f64)> = (0..6)
+                    .map(|k| {
+                        (
+                            ((i + k * k * 7 + (rng.uniform() * 3.0) as usize) % n) as u32,
+                            rng.uniform(),
+                        )
+                    })
+                    .collect();
+                r.push((((i + 1) % n) as u32, 1.0));
+                r.sort_by_key(|e| e.0);
+                r.dedup_by(|b, a| {
+                    if a.0 == b.0 {
+                        a.1 += b.1;
+                        true
+                    } else {
+                        false
+                    }
+                });
+                r
+            })
+            .collect();
+        let c = Chain::from_counts(&rows);
+        let (dense, sub) = (c.lambda2_dense().unwrap(), c.lambda2_subspace().unwrap());
+        assert!((dense - sub).abs() < 1e-9, "{dense} vs {sub}");
     }
 }

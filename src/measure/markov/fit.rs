@@ -185,22 +185,54 @@ pub fn kept_steps(moves: &[Move], index: &HashMap<u64, u32>, weight: &[f64]) -> 
     (out, if all > 0.0 { lost / all } else { 0.0 })
 }
 
-/// Weighted counts of `steps`, each particle's weight `weight[p]`, as sorted rows.
-pub fn counts(n_cells: usize, steps: &[Step], weight: &[f64]) -> Vec<Vec<(u32, f64)>> {
-    let mut map: HashMap<(u32, u32), f64> = HashMap::new();
-    for &(p, i, j) in steps {
-        let w = weight[p as usize];
-        if w != 0.0 {
-            *map.entry((i, j)).or_default() += w;
+/// The distinct (from, to) cell pairs of a set of moves, sorted, and each move's pair:
+/// the moves' weighted counts are then a sum into one slot per pair, without a hash per
+/// move (what the bootstrap does tens of times).
+pub struct Pairs {
+    /// The distinct pairs, sorted.
+    pairs: Vec<(u32, u32)>,
+    /// The pair of each move, with its particle.
+    of_step: Vec<(u32, u32)>,
+    /// Cells.
+    n_cells: usize,
+}
+
+impl Pairs {
+    /// The pairs of `steps` over `n_cells` cells.
+    pub fn new(n_cells: usize, steps: &[Step]) -> Self {
+        let mut pairs: Vec<(u32, u32)> = steps.iter().map(|&(_, i, j)| (i, j)).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        let of_step = steps
+            .iter()
+            .map(|&(p, i, j)| (p, pairs.binary_search(&(i, j)).unwrap_or(0) as u32))
+            .collect();
+        Pairs {
+            pairs,
+            of_step,
+            n_cells,
         }
     }
-    let mut rows = vec![Vec::new(); n_cells];
-    let mut all: Vec<((u32, u32), f64)> = map.into_iter().collect();
-    all.sort_unstable_by_key(|e| e.0);
-    for ((i, j), w) in all {
-        rows[i as usize].push((j, w));
+
+    /// Weighted counts, each particle's moves weighted by `weight[p]`, as sorted rows.
+    pub fn counts(&self, weight: &[f64]) -> Vec<Vec<(u32, f64)>> {
+        let mut sum = vec![0.0; self.pairs.len()];
+        for &(p, k) in &self.of_step {
+            sum[k as usize] += weight[p as usize];
+        }
+        let mut rows = vec![Vec::new(); self.n_cells];
+        for (&(i, j), &w) in self.pairs.iter().zip(&sum) {
+            if w != 0.0 {
+                rows[i as usize].push((j, w));
+            }
+        }
+        rows
     }
-    rows
+}
+
+/// Weighted counts of `steps`, each particle's weight `weight[p]`, as sorted rows.
+pub fn counts(n_cells: usize, steps: &[Step], weight: &[f64]) -> Vec<Vec<(u32, f64)>> {
+    Pairs::new(n_cells, steps).counts(weight)
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@
 //! - `checks`: Chapman–Kolmogorov, implied timescales, stationarity;
 //! - `analyse`: all of it in one call; `write`: the files of a fitted model.
 
-mod analyse;
+pub mod analyse;
 pub mod cells;
 pub mod chain;
 pub mod checks;

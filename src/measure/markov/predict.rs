@@ -127,21 +127,23 @@ pub fn lacey_predicted(s: &Species, n_bar: f64, sampling: f64) -> Option<f64> {
     Some((s0 - (var + sampling)) / (s0 - sr))
 }
 
-/// Work (multiply-adds) the exact sampling variance may take before the rows of P^k are
-/// taken as converged to π: a second or so.
-const SAMPLING_WORK: f64 = 3e8;
+/// Work (multiply-adds) the exact scatter may take before the rows of P^k are taken as
+/// converged to π: a few tenths of a second (for the flat-blade mixer's 1,300 cells, about
+/// two steps of its lag; past them each row is taken at π, which slightly understates the
+/// scatter of cells that particles reach unevenly).
+const SAMPLING_WORK: f64 = 1e8;
 
 /// The occupancy-weighted sampling variance Σ_i (o_i/O) var(x_i) (1 − e^{−o_i/v̄}) after
-/// 0, 1, …, `steps` steps from `s0` (volumes) and `sq` (squared volumes) per start cell;
-/// `pi` the stationary distribution, `v_mean` the mean particle volume (see the module
-/// doc).
+/// 0, 1, …, `steps` steps from `s0` (volumes) and `sq` (squared volumes) per start cell,
+/// and the predicted index with it ([`curve`]'s, in the same pass); `pi` the stationary
+/// distribution, `v_mean` the mean particle volume, `n_bar` the mean count (see the
+/// module doc).
 pub fn sampling_variance(
     chain: &Chain,
     (s0, sq): (&Species, &Species),
-    pi: &[f64],
-    v_mean: f64,
+    (pi, v_mean, n_bar): (&[f64], f64, f64),
     steps: usize,
-) -> Vec<f64> {
+) -> (Vec<f64>, Vec<Option<f64>>) {
     let nc = chain.len();
     let starts: Vec<usize> = (0..nc).filter(|&c| s0.a[c] + s0.b[c] > 0.0).collect();
     // rows of P^k for the occupied start cells, until they reach π
@@ -159,11 +161,27 @@ pub fn sampling_variance(
     let total_a2: f64 = sq.a.iter().sum();
     let total_b2: f64 = sq.b.iter().sum();
     let mut out = Vec::with_capacity(steps + 1);
+    let mut index = Vec::with_capacity(steps + 1);
     let mut tmp = vec![0.0; nc];
+    let (mut buf, mut buf_sq) = (s0.clone(), sq.clone());
+    // once the rows are at π and the volumes at rest, every later step is the same
+    let mut settled = false;
     for k in 0..=steps {
+        if settled {
+            let (v, m) = (*out.last().unwrap_or(&0.0), *index.last().unwrap_or(&None));
+            out.push(v);
+            index.push(m);
+            continue;
+        }
         if k > 0 {
-            mean = mean.step(chain);
-            sqr = sqr.step(chain);
+            chain.step_into(&mean.a, &mut buf.a);
+            chain.step_into(&mean.b, &mut buf.b);
+            chain.step_into(&sqr.a, &mut buf_sq.a);
+            chain.step_into(&sqr.b, &mut buf_sq.b);
+            settled =
+                converged && at_rest(&mean, &buf.a, &buf.b) && at_rest(&sqr, &buf_sq.a, &buf_sq.b);
+            std::mem::swap(&mut mean, &mut buf);
+            std::mem::swap(&mut sqr, &mut buf_sq);
             if !converged {
                 let mut far: f64 = 0.0;
                 for r in q.iter_mut() {
@@ -191,12 +209,14 @@ pub fn sampling_variance(
             };
             let (va, vb) = ((sqr.a[i] - qa2).max(0.0), (sqr.b[i] - qb2).max(0.0));
             let x = mean.a[i] / o;
-            let occupied = -(-o / v_mean).exp_m1();
-            v += ((1.0 - x).powi(2) * va + x * x * vb) / o * occupied;
+            let p_occupied = -(-o / v_mean).exp_m1();
+            v += ((1.0 - x).powi(2) * va + x * x * vb) / o * p_occupied;
         }
-        out.push(if occupied > 0.0 { v / occupied } else { 0.0 });
+        let v = if occupied > 0.0 { v / occupied } else { 0.0 };
+        out.push(v);
+        index.push(lacey_predicted(&mean, n_bar, v));
     }
-    out
+    (out, index)
 }
 
 /// Lacey's index of a sampled (DEM) state on the chain's cells.
@@ -211,16 +231,29 @@ pub fn curve(chain: &Chain, s0: &Species, n_bar: f64, sampling: &[f64]) -> Vec<O
     let mut out = Vec::with_capacity(sampling.len());
     let mut s = s0.clone();
     let (mut a2, mut b2) = (vec![0.0; chain.len()], vec![0.0; chain.len()]);
+    let mut settled = false;
     for (k, &v) in sampling.iter().enumerate() {
-        if k > 0 {
+        if k > 0 && !settled {
             chain.step_into(&s.a, &mut a2);
             chain.step_into(&s.b, &mut b2);
+            settled = at_rest(&s, &a2, &b2);
             std::mem::swap(&mut s.a, &mut a2);
             std::mem::swap(&mut s.b, &mut b2);
         }
         out.push(lacey_predicted(&s, n_bar, v));
     }
     out
+}
+
+/// Whether a step from `s` to (`a`, `b`) moved less than 1e-10 of the total volume: the
+/// chain is at its stationary state for any index (M changes by less than 1e-7 over the
+/// thousands of steps an hour can be), and every later step is taken as the same (so a
+/// prediction an hour ahead costs no more than the mixing).
+fn at_rest(s: &Species, a: &[f64], b: &[f64]) -> bool {
+    let total: f64 = s.a.iter().sum::<f64>() + s.b.iter().sum::<f64>();
+    let change: f64 = s.a.iter().zip(a).map(|(x, y)| (x - y).abs()).sum::<f64>()
+        + s.b.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f64>();
+    change <= 1e-10 * total
 }
 
 /// The first time a curve sampled every `dt` from `t0` reaches `threshold`, interpolated

@@ -49,6 +49,8 @@ pub struct Report {
     pub checks: Checks,
     /// One sentence per failed check or doubt.
     pub warnings: Vec<String>,
+    /// Where the fit's time went (s).
+    pub timing: super::analyse::Timing,
 }
 
 /// The report of `a`.
@@ -71,6 +73,7 @@ pub fn report(a: &Analysis) -> Report {
         rms_vs_dem: a.rms_vs_dem,
         checks: a.checks.clone(),
         warnings: a.warnings.clone(),
+        timing: a.timing,
     }
 }
 

@@ -17,6 +17,28 @@ pub fn field(s: &str) -> std::borrow::Cow<'_, str> {
     }
 }
 
+/// Open the file of a stopped run for appending, cut back to its checkpoint's first
+/// `bytes` bytes (an error if it is shorter: the checkpoint saw more of it).
+pub fn reopen_cut(path: &Path, bytes: u64) -> Result<BufWriter<File>, OutputError> {
+    let err = |e| OutputError::new(path, e);
+    let f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(err)?;
+    let len = f.metadata().map_err(err)?.len();
+    if len < bytes {
+        let short = std::io::Error::other(format!(
+            "it has {len} bytes, fewer than the {bytes} its checkpoint saw"
+        ));
+        return Err(err(short));
+    }
+    f.set_len(bytes).map_err(err)?;
+    let mut out = BufWriter::new(f);
+    out.seek(SeekFrom::End(0)).map_err(err)?;
+    Ok(out)
+}
+
 /// Appends rows to a CSV file.
 pub struct Table {
     path: PathBuf,
@@ -40,25 +62,9 @@ impl Table {
     /// Go on with the file of a stopped run: keep its first `bytes` bytes (the rows up to
     /// its checkpoint), drop the rest, and append from there.
     pub fn resume(path: &Path, bytes: u64) -> Result<Self, OutputError> {
-        let err = |e| OutputError::new(path, e);
-        let f = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(path)
-            .map_err(err)?;
-        let len = f.metadata().map_err(err)?.len();
-        if len < bytes {
-            let short = std::io::Error::other(format!(
-                "it has {len} bytes, fewer than the {bytes} its checkpoint saw"
-            ));
-            return Err(err(short));
-        }
-        f.set_len(bytes).map_err(err)?;
-        let mut out = BufWriter::new(f);
-        out.seek(SeekFrom::End(0)).map_err(err)?;
         Ok(Table {
             path: path.to_path_buf(),
-            out,
+            out: reopen_cut(path, bytes)?,
             len: bytes,
         })
     }

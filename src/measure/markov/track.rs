@@ -11,11 +11,12 @@
 //! back to a checkpoint's length is a valid track.
 
 use std::fs::File;
-use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::math::{Quat, Vec3};
 use crate::output::OutputError;
+use crate::output::table::reopen_cut;
 
 const MAGIC: &[u8; 12] = b"MIXDEMTRACK1";
 
@@ -191,25 +192,9 @@ impl TrackWriter {
 
     /// Go on with the file of a stopped run, cut back to the checkpoint's `bytes`.
     pub fn resume(path: &Path, bytes: u64) -> Result<Self, OutputError> {
-        let err = |e| OutputError::new(path, e);
-        let f = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(path)
-            .map_err(err)?;
-        let len = f.metadata().map_err(err)?.len();
-        if len < bytes {
-            let short = std::io::Error::other(format!(
-                "it has {len} bytes, fewer than the {bytes} its checkpoint saw"
-            ));
-            return Err(err(short));
-        }
-        f.set_len(bytes).map_err(err)?;
-        let mut out = BufWriter::new(f);
-        out.seek(SeekFrom::End(0)).map_err(err)?;
         Ok(TrackWriter {
             path: path.to_path_buf(),
-            out,
+            out: reopen_cut(path, bytes)?,
             len: bytes,
         })
     }

@@ -1,16 +1,15 @@
 //! Fit, predict and check in one call: what a run does at its end and what
 //! `mixdem markov RUN_DIR` does again from a recorded track.
 
-use std::collections::HashMap;
-use std::ops::Range;
-
+use super::band::{Start, bootstrap, percentile_pair};
 use super::cells::{Frame, Grid, label};
 use super::chain::Chain;
 use super::checks::{self, Checks, CkTest, Timescale};
-use super::fit::{self, MIN_TRANSITIONS, Step};
-use super::predict::{Species, crossing, curve, lacey_sampled, mean_count, sampling_variance};
+use super::fit::{self, MIN_TRANSITIONS};
+use super::lag::choose_lag;
+use super::predict::{Species, crossing, lacey_sampled, mean_count, sampling_variance};
+use super::samples::{Data, Fitted, chain_at, window};
 use super::track::Track;
-use crate::math::Rng;
 
 /// What to fit and predict (kept as JSON in a track's info block, so that a refit starts
 /// from the run's settings).
@@ -146,51 +145,6 @@ pub struct Analysis {
     pub timing: Timing,
 }
 
-/// Samples whose times lie in [from, to] (within a hundredth of an interval).
-fn window(track: &Track, from: f64, to: f64, dt: f64) -> Range<usize> {
-    let tol = 0.01 * dt;
-    let lo = track.times.partition_point(|&t| t < from - tol);
-    let hi = track.times.partition_point(|&t| t <= to + tol);
-    lo..hi.max(lo)
-}
-
-/// A start sample of a vessel-frame transition must lie within this fraction of a period
-/// of the reference's phase when the lag is a whole number of periods: the bed then sits
-/// in the same place in the vessel at both ends (±18° of turn changes its shape little,
-/// and gives 11 start samples a period at 50 outputs a period).
-pub const PHASE_BAND: f64 = 0.05;
-
-/// The labelled samples and which of them may start a transition.
-struct Data<'a> {
-    /// Cube of every particle at every sample.
-    keys: &'a [u64],
-    /// Particles.
-    n: usize,
-    /// Sample times (s).
-    times: &'a [f64],
-    /// (reference time, period) (s) when starts keep to the reference's phase.
-    phase: Option<(f64, f64)>,
-}
-
-impl Data<'_> {
-    /// The lag's start samples inside `w` (at the reference's phase, if kept to it).
-    fn starts(&self, w: &Range<usize>, lag: usize) -> Vec<usize> {
-        let all = w.start..w.end.saturating_sub(lag).max(w.start);
-        all.filter(|&k| {
-            self.phase.is_none_or(|(t0, period)| {
-                let turns = (self.times[k] - t0) / period;
-                (turns - turns.round()).abs() <= PHASE_BAND
-            })
-        })
-        .collect()
-    }
-
-    /// The moves over `lag` from the starts in `w`.
-    fn moves(&self, w: &Range<usize>, lag: usize) -> Vec<fit::Move> {
-        fit::moves(self.keys, self.n, self.starts(w, lag), lag)
-    }
-}
-
 fn bad(field: &'static str, value: f64, why: &str, fix: &str) -> MarkovError {
     MarkovError::Option {
         field,
@@ -198,39 +152,6 @@ fn bad(field: &'static str, value: f64, why: &str, fix: &str) -> MarkovError {
         why: why.into(),
         fix: fix.into(),
     }
-}
-
-/// A chain fitted over one lag and window.
-struct Fitted {
-    chain: Chain,
-    /// Its weighted counts.
-    counts: Vec<Vec<(u32, f64)>>,
-    /// The moves between kept cells it counts.
-    steps: Vec<Step>,
-    /// The weight share of moves from kept cells that left them.
-    lost: f64,
-}
-
-/// A chain at `lag` over window `w` on the kept cells, with particle weights `weight`.
-fn chain_at(
-    d: &Data<'_>,
-    w: &Range<usize>,
-    lag: usize,
-    index: &HashMap<u64, u32>,
-    weight: &[f64],
-) -> Option<Fitted> {
-    if d.starts(w, lag).is_empty() {
-        return None;
-    }
-    let mv = d.moves(w, lag);
-    let (steps, lost) = fit::kept_steps(&mv, index, weight);
-    let counts = fit::counts(index.len(), &steps, weight);
-    Some(Fitted {
-        chain: Chain::from_counts(&counts),
-        counts,
-        steps,
-        lost,
-    })
 }
 
 /// Whether `x` is a number above `min`.
@@ -575,18 +496,6 @@ pub struct Timing {
     pub checks_s: f64,
 }
 
-/// The 5th and 95th percentiles of the values that exist (a missing one counts as later
-/// than all: the band's top is None when over 5% of the resamples never mix).
-fn percentile_pair(v: &[Option<f64>]) -> (Option<f64>, Option<f64>) {
-    if v.is_empty() {
-        return (None, None);
-    }
-    let mut s: Vec<f64> = v.iter().map(|x| x.unwrap_or(f64::INFINITY)).collect();
-    s.sort_by(f64::total_cmp);
-    let q = |f: f64| Some(s[((s.len() - 1) as f64 * f).round() as usize]).filter(|x| x.is_finite());
-    (q(0.05), q(0.95))
-}
-
 /// The first time from which every later value is at or above `threshold`.
 fn stays_above(series: &[(f64, Option<f64>)], threshold: f64) -> Option<f64> {
     let mut since = None;
@@ -599,80 +508,4 @@ fn stays_above(series: &[(f64, Option<f64>)], threshold: f64) -> Option<f64> {
         }
     }
     since
-}
-
-/// Where a prediction starts: the species volumes per cell, the mean count, and the
-/// sampling variance of the central chain at each step (a resample's own would differ in
-/// the second order only).
-struct Start<'a> {
-    s0: &'a Species,
-    n_bar: f64,
-    sampling: &'a [f64],
-}
-
-/// Curves of `o.bootstrap` chains over `nc` cells, each fitted to a resample of the
-/// particles (with replacement; a particle drawn twice counts twice).
-fn bootstrap(
-    o: &Options,
-    nc: usize,
-    steps: &[Step],
-    volume: &[f64],
-    start: &Start<'_>,
-    horizon: usize,
-) -> Vec<Vec<Option<f64>>> {
-    let (s0, n_bar) = (start.s0, start.n_bar);
-    let n = volume.len();
-    let pairs = fit::Pairs::new(nc, steps);
-    let mut rng = Rng::new(o.seed);
-    (0..o.bootstrap)
-        .map(|_| {
-            let mut w = vec![0.0; n];
-            for _ in 0..n {
-                let p = ((rng.uniform() * n as f64) as usize).min(n - 1);
-                w[p] += volume[p];
-            }
-            let c = Chain::from_counts(&pairs.counts(&w));
-            curve(&c, s0, n_bar, &start.sampling[..=horizon])
-        })
-        .collect()
-}
-
-/// The lab frame's default lag: the smallest of 1, 2, 3, 4, 6, 8, 12, … samples whose
-/// implied timescale is within 10% of the one at twice the lag (it has levelled off);
-/// the largest tried if none is (the checks then say so).
-fn choose_lag(track: &Track, d: &Data<'_>, w: &Range<usize>) -> usize {
-    let dt = track.interval().unwrap_or(1.0);
-    let mut lags = vec![1usize, 2, 3, 4];
-    while let Some(&l) = lags.last() {
-        let next = if l % 3 == 0 { l / 3 * 4 } else { l / 2 * 3 };
-        if 4 * next > w.len() {
-            break;
-        }
-        lags.push(next);
-    }
-    let at = |lag: usize| -> Option<f64> {
-        let kept = fit::select(&d.moves(w, lag), MIN_TRANSITIONS);
-        if kept.len() < 2 {
-            return None;
-        }
-        let index = fit::index_of(&kept);
-        let f = chain_at(d, w, lag, &index, &track.volume)?;
-        Some(checks::implied_timescale(&f.chain, lag as f64 * dt))
-    };
-    // each lag's timescale once (the one at 2l is needed again as l grows)
-    let mut seen: HashMap<usize, Option<f64>> = HashMap::new();
-    let mut ts = |l: usize| *seen.entry(l).or_insert_with(|| at(l));
-    let mut best = 1;
-    for &l in &lags {
-        if 2 * l > w.len() {
-            break;
-        }
-        best = l;
-        if let (Some(a), Some(b)) = (ts(l), ts(2 * l))
-            && (b / a - 1.0).abs() <= 0.1
-        {
-            return l;
-        }
-    }
-    best
 }

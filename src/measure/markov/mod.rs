@@ -9,14 +9,19 @@
 //! - `chain`: the stochastic matrix, its stationary distribution and |λ₂|;
 //! - `predict`: species volumes carried by the chain and Lacey's index of a prediction;
 //! - `checks`: Chapman–Kolmogorov, implied timescales, stationarity;
+//! - `samples`: which samples start a move (a window, a phase) and a chain fitted from them;
+//! - `lag`: the lab frame's default lag; `band`: the bootstrap band;
 //! - `analyse`: all of it in one call; `write`: the files of a fitted model.
 
 pub mod analyse;
+mod band;
 pub mod cells;
 pub mod chain;
 pub mod checks;
 pub mod fit;
+mod lag;
 pub mod predict;
+mod samples;
 pub mod track;
 mod write;
 
@@ -26,7 +31,7 @@ pub use track::{Track, TrackWriter};
 pub use write::{Report, report, write_outputs};
 
 /// Default cell side, in mean particle diameters: coarse enough that a cell holds some
-/// 15 particles at a packing fraction of 0.6 (its row's counts are not noise), fine
+/// 30 particles at a packing fraction of 0.6 (27 d³ × 0.6 / (π d³/6); its row's counts are not noise), fine
 /// enough to resolve a bed a few tens of diameters across.
 pub const CELL_DIAMETERS: f64 = 3.0;
 

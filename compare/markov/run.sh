@@ -6,7 +6,8 @@
 #   full   the default fit (the whole run after the reference time);
 #   third  a fit window no longer than a third of the DEM's own time to reach M = 0.8
 #          on the same cells (from the reference time), starting at the reference time.
-# Writes compare/markov/results.txt (or $OUT) and each fit's markov.json beside it.
+# Writes compare/markov/results.txt (or $OUT) and each fit's markov.json and markov.csv
+# under compare/markov/fits/.
 #
 # Variables: RUNS (run folders; default /tmp/mixdem_markov_runs: reused when a run's
 # run.json says "completed"), THREADS (per run, default 2), CASES (default
@@ -56,6 +57,10 @@ PY
     fi
   fi
 done
+# keep each fit's report and curve (the cells, transitions and plot are rewritten by any
+# refit, and a flat blade's transitions alone are 12 MB)
+find "$here/fits" -type f ! -name markov.json ! -name markov.csv -delete
+find "$here/fits" -type d -empty -delete
 python3 - "$here/fits" "$out" $cases <<'PY'
 import json, os, sys
 fits, out, cases = sys.argv[1], sys.argv[2], sys.argv[3:]

@@ -168,3 +168,49 @@ fn the_default_frame_turns_with_vessels_whose_flow_repeats_only_with_their_own_t
         assert!(m.period_s.is_some(), "{name}: a turning wall has a period");
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_is_not_fitted_and_keeps_its_track_for_a_refit() {
+    let dir = tmp_dir("sigint");
+    // record false: the track must stay all the same, for the refit or a resume
+    let s = drum(r#"{"markov": {"record": false}}"#)
+        .replace(r#""duration_s": 0.5"#, r#""duration_s": 30"#);
+    let path = dir.join("long.json");
+    std::fs::write(&path, s).unwrap();
+    let out = dir.join("out");
+    let mut child = mixdem()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .args(["--quiet", "--threads", "1"])
+        .spawn()
+        .unwrap();
+    // some samples after the reference time (0.2 s; one every 0.01 s)
+    let track = out.join("markov_track.bin");
+    let t0 = std::time::Instant::now();
+    while std::fs::metadata(&track).map_or(0, |m| m.len()) < 20 * 300 * 12 {
+        assert!(t0.elapsed().as_secs() < 120, "no track within 120 s");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let doc = json(&out.join("run.json"));
+    assert_eq!(doc["status"], "interrupted");
+    let err = doc["report"]["markov"]["error"]
+        .as_str()
+        .unwrap_or_default();
+    assert!(err.contains("interrupted"), "{doc}");
+    assert!(track.exists() && !out.join("markov.csv").exists());
+    let o = run(mixdem().arg("markov").arg(&out).args(["--tau", "0.05"]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("markov.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

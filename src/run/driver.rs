@@ -361,7 +361,12 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
     bar.finish_and_clear();
     writer.finish()?;
     obs.plots()?;
-    let markov = obs.markov();
+    // a run stopped by a signal ends quickly: its track is kept for `mixdem markov`
+    let markov = if interrupted_by.is_some() {
+        obs.markov_later()
+    } else {
+        obs.markov()
+    };
     let report = RunReport {
         status: if instability.is_some() {
             "unstable"

@@ -470,6 +470,15 @@ impl<'m> Observers<'m> {
         Some(rec.finish(self.model, &self.dir, self.ref_time))
     }
 
+    /// What `run.json` says of the Markov model of a run stopped by a signal: not fitted
+    /// (the track stays, whatever `record` says, for `mixdem markov` or a resume).
+    pub fn markov_later(&mut self) -> Option<serde_json::Value> {
+        self.markov.take()?;
+        Some(serde_json::json!({
+            "error": "not fitted: the run was interrupted; `mixdem markov RUN_DIR` fits what was recorded (a resumed run fits at its end)"
+        }))
+    }
+
     /// Plots of the tables at the end of a run: Lacey's index, power and dissipation,
     /// kinetic energy, against time (`png/*.png`).
     pub fn plots(&self) -> Result<(), crate::output::plot::PlotError> {

@@ -11,8 +11,9 @@
 //!
 //! A curve difference above [`MAX_DELTA_M`] or timescales more than [`MAX_TIMESCALE_DRIFT`]
 //! apart fails a check: the first is the accuracy asked of a prediction (the RMS
-//! difference from a DEM curve it is meant to replace), the second a drift well beyond
-//! the scatter of |λ₂| from a window's counts.
+//! difference from a DEM curve it is meant to replace), the second a drift far beyond
+//! what a Markovian chain shows from its counts (the conveyor of `tests/markov.rs`
+//! sampled at its own lag: 0.2% over four lags; at a quarter of it, a factor of 4).
 
 use super::chain::Chain;
 use super::predict::{Species, lacey_expected};

@@ -73,10 +73,11 @@ pub(super) fn chain_at(
     index: &HashMap<u64, u32>,
     weight: &[f64],
 ) -> Option<Fitted> {
-    if d.starts(w, lag).is_empty() {
+    let starts = d.starts(w, lag);
+    if starts.is_empty() {
         return None;
     }
-    let mv = d.moves(w, lag);
+    let mv = fit::moves(d.keys, d.n, starts, lag);
     let (steps, lost) = fit::kept_steps(&mv, index, weight);
     let counts = fit::counts(index.len(), &steps, weight);
     Some(Fitted {

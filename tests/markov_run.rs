@@ -97,6 +97,8 @@ fn a_run_with_markov_fits_and_reports_and_one_without_computes_nothing_of_it() {
     assert!(rep["cells"].as_u64().unwrap() > 10, "{rep}");
     assert!(rep["lambda2"].as_f64().unwrap() < 1.0, "{rep}");
     assert!(rep["checks"]["chapman_kolmogorov"].is_array(), "{rep}");
+    // 0.3 s of a 1 s turn: no two whole turns fit, the implied timescales choose
+    assert_eq!(rep["tau_from"], "implied timescales", "{rep}");
     let csv = std::fs::read_to_string(with.join("markov.csv")).unwrap();
     assert!(csv.starts_with("t_s,lacey_predicted,lacey_low,lacey_high,lacey_dem\n"));
 
@@ -125,6 +127,25 @@ fn a_run_with_markov_fits_and_reports_and_one_without_computes_nothing_of_it() {
     bad(&["--tau", "0"], &with, "--tau");
     bad(&["--frame", "spin"], &with, "lab or vessel");
     bad(&[], &without, "markov_track.bin");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_lab_frame_lag_is_whole_turns_of_the_turning_wall_where_two_fit() {
+    let dir = tmp_dir("turns");
+    let fast = drum(r#"{"markov": {}}"#)
+        .replace(r#""rpm": 60"#, r#""rpm": 120"#)
+        .replace(r#""duration_s": 0.5"#, r#""duration_s": 1.3"#);
+    let (out, o) = go(&dir, &fast, "fast");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rep = &json(&out.join("run.json"))["report"]["markov"];
+    // 1.1 s after the start of a 0.5 s turn: two lags of one turn fit, not of two
+    assert_eq!(rep["tau_from"], "whole turns", "{rep}");
+    // the nearest whole number of samples: within half an output interval (0.01 s)
+    assert!(
+        (rep["tau_s"].as_f64().unwrap() - 0.5).abs() <= 0.005,
+        "{rep}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -6,7 +6,7 @@ use super::cells::{Frame, Grid, label};
 use super::chain::Chain;
 use super::checks::{self, Checks, CkTest, Timescale};
 use super::fit::{self, MIN_TRANSITIONS};
-use super::lag::choose_lag;
+use super::lag::{choose_lag, span, whole_turns};
 use super::predict::{Species, crossing, lacey_sampled, mean_count, sampling_variance};
 use super::samples::{Data, Fitted, chain_at, window};
 use super::track::Track;
@@ -19,10 +19,11 @@ pub struct Options {
     pub frame: Frame,
     /// Cell side (m).
     pub cell_m: f64,
-    /// Lag (s); None: one vessel period in the vessel frame, else from the implied
-    /// timescales.
+    /// Lag (s); None: one vessel period in the vessel frame; in the lab frame the most
+    /// whole turns of the turning wall that two lags fit in the window ([`whole_turns`]),
+    /// else from the implied timescales.
     pub tau_s: Option<f64>,
-    /// The turning vessel's period (s), for the default lag in the vessel frame.
+    /// The turning wall's period (s), for the default lag.
     pub period_s: Option<f64>,
     /// Fit window (s); None: the whole track from the reference time.
     pub fit_s: Option<(f64, f64)>,
@@ -196,6 +197,10 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             ((t / dt).round().max(1.0) as usize, "given")
         }
         (None, Frame::Vessel, Some(p)) => ((p / dt).round().max(1.0) as usize, "one vessel period"),
+        (None, Frame::Lab, Some(p)) if whole_turns(p, span(&w, dt)) > 0 => {
+            let lag = whole_turns(p, span(&w, dt)) as f64 * p;
+            ((lag / dt).round().max(1.0) as usize, "whole turns")
+        }
         (None, _, _) => {
             let d = Data {
                 keys: &keys,

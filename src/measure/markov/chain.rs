@@ -16,6 +16,10 @@ pub struct Chain {
 /// form, whose cost grows as n³ (1,300 cells: seconds per call, and a fit makes several).
 const DENSE_MAX: usize = 200;
 
+/// From this many entries a step of [`Chain::gather4_into`] is spread over the threads
+/// (below it the hand-over costs more than the sums: a step of 10⁵ entries is ~0.1 ms).
+const PARALLEL_ENTRIES: usize = 100_000;
+
 /// Vectors of the subspace iteration: enough that the Ritz values of a complex pair and
 /// of close eigenvalues separate (the error falls as |λ_{b+2}/λ₂|^k).
 const BLOCK: usize = 8;
@@ -73,6 +77,80 @@ impl Chain {
                 out[self.col[e] as usize] += si * self.p[e];
             }
         }
+    }
+
+    /// Pᵀ in the same layout: row j of the result lists column j of P (its rows i and
+    /// P_ij), for [`Chain::gather4_into`].
+    pub fn transposed(&self) -> Chain {
+        let n = self.len();
+        let mut start = vec![0usize; n + 1];
+        for &j in &self.col {
+            start[j as usize + 1] += 1;
+        }
+        for j in 0..n {
+            start[j + 1] += start[j];
+        }
+        let mut at = start.clone();
+        let (mut col, mut p) = (vec![0u32; self.col.len()], vec![0.0; self.p.len()]);
+        for i in 0..n {
+            for e in self.start[i]..self.start[i + 1] {
+                let j = self.col[e] as usize;
+                col[at[j]] = i as u32;
+                p[at[j]] = self.p[e];
+                at[j] += 1;
+            }
+        }
+        Chain { start, col, p }
+    }
+
+    /// s P for four vectors at once, each cell's four values side by side, into `out`
+    /// (overwritten), with `self` the transpose of P ([`Chain::transposed`]): each cell
+    /// of the result gathered in one pass, where four scatters of s P would pass over P
+    /// four times (the long tail of a prediction whose chain is dense: a lag of whole
+    /// turns).
+    pub fn gather4_into(&self, s: &[[f64; 4]], out: &mut [[f64; 4]]) {
+        use rayon::prelude::*;
+        // a dense chain's step is spread over the threads (each cell's sum is one
+        // thread's, in the same order: the result does not depend on their number)
+        if self.p.len() >= PARALLEL_ENTRIES {
+            out.par_iter_mut()
+                .enumerate()
+                .with_min_len(64)
+                .for_each(|(j, o)| *o = self.gather4_one(s, j));
+        } else {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = self.gather4_one(s, j);
+            }
+        }
+    }
+
+    /// Cell j of [`Chain::gather4_into`].
+    #[inline]
+    fn gather4_one(&self, s: &[[f64; 4]], j: usize) -> [f64; 4] {
+        // four partial sums a cell, so that the additions do not wait on each other
+        const LANES: usize = 4;
+        let (col, p) = (
+            &self.col[self.start[j]..self.start[j + 1]],
+            &self.p[self.start[j]..self.start[j + 1]],
+        );
+        let mut acc = [[0.0; 4]; LANES];
+        let (cols, rest_c) = col.split_at(col.len() / LANES * LANES);
+        let (ps, rest_p) = p.split_at(cols.len());
+        for (cc, pp) in cols.chunks_exact(LANES).zip(ps.chunks_exact(LANES)) {
+            for l in 0..LANES {
+                let x = &s[cc[l] as usize];
+                for c in 0..4 {
+                    acc[l][c] += x[c] * pp[l];
+                }
+            }
+        }
+        for (&i, &pi) in rest_c.iter().zip(rest_p) {
+            let x = &s[i as usize];
+            for c in 0..4 {
+                acc[0][c] += x[c] * pi;
+            }
+        }
+        std::array::from_fn(|c| (acc[0][c] + acc[1][c]) + (acc[2][c] + acc[3][c]))
     }
 
     /// Row `i` of P^k, dense.
@@ -308,5 +386,36 @@ mod tests {
         let c = Chain::from_counts(&rows);
         let (dense, sub) = (c.lambda2_dense().unwrap(), c.lambda2_subspace().unwrap());
         assert!((dense - sub).abs() < 1e-9, "{dense} vs {sub}");
+    }
+
+    #[test]
+    fn four_vectors_gathered_through_the_transpose_step_as_four_scatters() {
+        let mut rng = crate::math::Rng::new(3);
+        let n = 40;
+        // rows of 1 to 9 entries: every remainder of the four-lane sums is met
+        let rows: Vec<Vec<(u32, f64)>> = (0..n)
+            .map(|i| {
+                let mut r: Vec<(u32, f64)> = (0..1 + i % 9)
+                    .map(|k| (((i * 7 + k * 5) % n) as u32, 0.1 + rng.uniform()))
+                    .collect();
+                r.sort_by_key(|e| e.0);
+                r.dedup_by_key(|e| e.0);
+                r
+            })
+            .collect();
+        let c = Chain::from_counts(&rows);
+        let s: Vec<[f64; 4]> = (0..n)
+            .map(|_| std::array::from_fn(|_| rng.uniform()))
+            .collect();
+        let mut out = vec![[0.0; 4]; n];
+        c.transposed().gather4_into(&s, &mut out);
+        for k in 0..4 {
+            let v: Vec<f64> = s.iter().map(|x| x[k]).collect();
+            let want = c.step(&v);
+            for j in 0..n {
+                // the same products summed in another order: rounding only
+                assert!((out[j][k] - want[j]).abs() <= 1e-14, "{k} {j}");
+            }
+        }
     }
 }

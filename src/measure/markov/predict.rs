@@ -164,6 +164,9 @@ pub fn sampling_variance(
     let mut index = Vec::with_capacity(steps + 1);
     let mut tmp = vec![0.0; nc];
     let (mut buf, mut buf_sq) = (s0.clone(), sq.clone());
+    // the four volumes per cell side by side for one pass over P a step
+    let (mut packed, mut stepped) = (vec![[0.0; 4]; nc], vec![[0.0; 4]; nc]);
+    let transposed = chain.transposed();
     // once the rows are at π and the volumes at rest, every later step is the same
     let mut settled = false;
     for k in 0..=steps {
@@ -174,10 +177,13 @@ pub fn sampling_variance(
             continue;
         }
         if k > 0 {
-            chain.step_into(&mean.a, &mut buf.a);
-            chain.step_into(&mean.b, &mut buf.b);
-            chain.step_into(&sqr.a, &mut buf_sq.a);
-            chain.step_into(&sqr.b, &mut buf_sq.b);
+            for (i, x) in packed.iter_mut().enumerate() {
+                *x = [mean.a[i], mean.b[i], sqr.a[i], sqr.b[i]];
+            }
+            transposed.gather4_into(&packed, &mut stepped);
+            for (i, x) in stepped.iter().enumerate() {
+                [buf.a[i], buf.b[i], buf_sq.a[i], buf_sq.b[i]] = *x;
+            }
             settled =
                 converged && at_rest(&mean, &buf.a, &buf.b) && at_rest(&sqr, &buf_sq.a, &buf_sq.b);
             std::mem::swap(&mut mean, &mut buf);

@@ -200,7 +200,38 @@ pub enum Command {
         scenario: PathBuf,
     },
     /// Print the JSON Schema of scenario files (for editor completion).
-    Schema,
+    Schema {
+        /// The schema of sweep specs instead.
+        #[arg(long)]
+        sweep: bool,
+    },
+    /// Prepare a parameter study of a scenario (runs/NNNN/scenario.json, sweep.json,
+    /// jobs.txt for GNU parallel, slurm.sh for a Slurm job array); with --run, run it here.
+    Sweep {
+        /// The sweep spec (JSON; `mixdem schema --sweep` prints its schema).
+        spec: PathBuf,
+        /// The study's folder [default: out/<spec name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run the study here: completed runs are skipped, stopped runs with a checkpoint
+        /// resume; then write sweep.csv and sweep.png.
+        #[arg(long)]
+        run: bool,
+        /// Runs at a time (with --run).
+        #[arg(long, default_value_t = 1, requires = "run")]
+        jobs: usize,
+        /// Threads in all, split evenly over the runs at a time [default: all cores].
+        #[arg(long, requires = "run")]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Collect a study's outcomes into DIR/sweep.csv (one row per run) and DIR/sweep.png.
+    Collect {
+        /// The study's folder (with sweep.json).
+        dir: PathBuf,
+    },
     /// Benchmarks: run time against error, and speed against LIGGGHTS.
     Bench {
         #[command(subcommand)]

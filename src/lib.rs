@@ -18,3 +18,4 @@ pub mod model;
 pub mod output;
 pub mod run;
 pub mod scenario;
+pub mod sweep;

@@ -18,6 +18,7 @@ mod lifecycle;
 mod markov_cmd;
 mod mesh_cmd;
 mod silo;
+mod sweep_cmd;
 use cli::{BenchCommand, Cli, Command, ExportCommand, SceneArg};
 use commands::finish;
 
@@ -46,13 +47,27 @@ fn main() -> ExitCode {
 fn real_main() -> anyhow::Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Schema => {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&scenario::json_schema())?
-            );
+        Command::Schema { sweep } => {
+            let schema = if sweep {
+                mixdem::sweep::spec::json_schema()
+            } else {
+                scenario::json_schema()
+            };
+            println!("{}", serde_json::to_string_pretty(&schema)?);
             Ok(ExitCode::SUCCESS)
         }
+        Command::Sweep {
+            spec,
+            out,
+            run,
+            jobs,
+            threads,
+            quiet,
+        } => {
+            let out = sweep_cmd::out_dir(out, &spec);
+            sweep_cmd::sweep(&spec, &out, run, Some(jobs), threads, quiet)
+        }
+        Command::Collect { dir } => sweep_cmd::collect_cmd(&dir),
         Command::Compare {
             scenario: path,
             out,

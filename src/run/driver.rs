@@ -113,6 +113,10 @@ pub struct RunReport {
     /// could not be fitted; absent without `measures.markov`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub markov: Option<serde_json::Value>,
+    /// The bulk packing fraction at the end (`measure::packing_fraction`: the grains'
+    /// extent less two diameters from each side and the top); None where the bed is too
+    /// thin for a bulk region.
+    pub packing_fraction_end: Option<f64>,
 }
 
 /// The backend of `kind` for `model`.
@@ -385,6 +389,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
         ke_final_j: at.ke_now_j,
         mixing_time_s: obs.mixing_time(),
         markov,
+        packing_fraction_end: crate::measure::packing_fraction(&sim.state.x, &sim.state.radius),
     };
     write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)

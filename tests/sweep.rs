@@ -142,6 +142,8 @@ fn gnu_parallel_over_jobs_txt_and_run_here_give_the_same_table_to_the_bit() {
     let power = |r: usize| ta[r][col("power_drum_W")].parse::<f64>().unwrap();
     assert!(power(3) > power(1) && power(4) > power(2), "{ta:?}");
     assert!(ta[1][col("lacey_end")].parse::<f64>().is_ok());
+    // a turning drum's bed is a crescent, not the box the bulk packing fraction samples
+    assert!(ta[1][col("packing_fraction")].is_empty(), "{ta:?}");
     assert!(b.join("sweep.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -313,5 +315,64 @@ fn every_shipped_study_prepares_with_every_variant_valid() {
         n += 1;
     }
     assert!(n >= 1, "no study in {}", specs.display());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A small silo: 1,000 grains of 6 mm over an orifice that opens at 0.4 s, 0.8 s in all.
+const SILO: &str = r#"{
+  "version": 1, "name": "silo",
+  "materials": [{"name": "glass", "young_pa": 2e6, "poisson": 0.3, "density_kg_m3": 2500,
+    "restitution": 0.5, "mu_static": 0.5, "mu_dynamic": 0.3}],
+  "contact": {"normal": {"law": "hertz_mindlin"}, "tangential": {"law": "mindlin"}},
+  "grains": [{"fill": {"cylinder": {"base_m": [0, 0, 0], "radius_m": 0.04, "height_m": 0.25}},
+    "arrangement": "random", "count": 1000, "size": {"mono": {"diameter_m": 0.006}},
+    "material": "glass"}],
+  "walls": [{"name": "silo", "material": "glass",
+    "cylinder": {"base_m": [0, 0, 0], "radius_m": 0.04, "height_m": 0.3, "bottom": true,
+      "orifice_radius_m": 0.02, "orifice_opens_at_s": 0.4}}],
+  "run": {"duration_s": 0.8, "output_interval_s": 0.01, "particles": false,
+    "sink_below_z_m": -0.02, "seed": 1}
+}"#;
+
+#[test]
+fn collect_gives_a_silo_its_discharge_rate_and_leaves_what_it_does_not_measure_empty() {
+    let dir = tmp_dir("silo");
+    std::fs::write(dir.join("silo.json"), SILO).unwrap();
+    let spec = dir.join("spec.json");
+    std::fs::write(
+        &spec,
+        r#"{"version": 1, "base": "silo.json", "design": "zip",
+            "parameters": [{"pointer": "/walls/0/cylinder/orifice_radius_m", "name": "orifice_m",
+                            "values": [0.015, 0.018, 0.018]},
+                           {"pointer": "/walls/0/cylinder/orifice_opens_at_s", "name": "opens_s",
+                            "values": [0.4, 0.4, 5.0]}]}"#,
+    )
+    .unwrap();
+    let out = dir.join("s");
+    ok(&run(mixdem()
+        .arg("sweep")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .args(["--run", "--jobs", "2", "--quiet"])));
+    let t = outcomes(&out);
+    let col = |n: &str| t[0].iter().position(|h| h == n).unwrap();
+    let rate = |r: usize| t[r][col("discharge_kg_s")].parse::<f64>().unwrap();
+    let err = |r: usize| t[r][col("discharge_err_kg_s")].parse::<f64>().unwrap();
+    assert!(rate(1) > 0.0 && err(1) >= 0.0, "{t:?}");
+    // a draining silo's grains are no bulk bed; the one that stays shut has one, and no
+    // discharge to measure
+    assert!(t[1][col("packing_fraction")].is_empty(), "{t:?}");
+    let phi = t[3][col("packing_fraction")].parse::<f64>().unwrap();
+    assert!(phi > 0.45 && phi < 0.7, "a settled bed's bulk: {t:?}");
+    assert!(t[3][col("discharge_kg_s")].is_empty(), "{t:?}");
+    // Beverloo: W grows as (D0 - k d)^(5/2), 1.8 times from D0 = 30 to 36 mm at k = 1.4
+    // (5 and 6 diameters: neither jams; neither runs dry by 0.8 s, with 0.28 kg of grains)
+    assert!(rate(2) > 1.3 * rate(1), "{t:?}");
+    // no vessel turns, no wall moves, no Markov model: those cells are empty
+    for c in ["froude", "angle_deg", "mixing_time_predicted_s"] {
+        assert!(t[1][col(c)].is_empty(), "{c}: {t:?}");
+    }
+    assert!(!t[0].iter().any(|h| h.starts_with("power_")), "{:?}", t[0]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -114,6 +114,7 @@ mod tests {
                 from: 300.0,
                 to: 600.0,
                 steps: 3,
+                integer: false,
             }),
             None,
         );
@@ -123,7 +124,7 @@ mod tests {
             .map(|&(x, y)| vec![x.into(), y.into()])
             .collect();
         assert_eq!(g, want);
-        // integral ends give integers (a grain count must be one)
+        // whole values are written as integers (a grain count must be one)
         assert!(g[1][1].is_i64());
         let c = param("/c", None, Some(vec!["x".into(), "y".into(), "z".into()]));
         let z = points(&spec(Design::Zip, vec![b, c]));
@@ -132,7 +133,14 @@ mod tests {
 
     #[test]
     fn a_latin_hypercube_uses_each_stratum_of_each_parameter_once() {
-        let r = |from, to| Some(ValueRange { from, to, steps: 2 });
+        let r = |from, to| {
+            Some(ValueRange {
+                from,
+                to,
+                steps: 2,
+                integer: false,
+            })
+        };
         let s = spec(
             Design::LatinHypercube,
             vec![
@@ -155,5 +163,14 @@ mod tests {
         let mut other = s.clone();
         other.seed = Some(5);
         assert_ne!(points(&other), p);
+        // an integer range draws whole numbers
+        let mut counts = s.clone();
+        counts.parameters[1].range = Some(ValueRange {
+            from: 100.0,
+            to: 1000.0,
+            steps: 2,
+            integer: true,
+        });
+        assert!(points(&counts).iter().all(|r| r[1].is_i64()));
     }
 }

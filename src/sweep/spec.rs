@@ -58,8 +58,8 @@ pub enum Design {
     Zip,
     /// `points` runs, each parameter's range cut into `points` equal strata and each
     /// stratum used once, in an order shuffled per parameter from `seed`. A range's value
-    /// is drawn uniformly in its stratum (rounded where `from` and `to` are both
-    /// integers); a list of values is indexed by stratum.
+    /// is drawn uniformly in its stratum (rounded with the range's `integer`); a list of
+    /// values is indexed by stratum.
     LatinHypercube,
 }
 
@@ -94,6 +94,11 @@ pub struct ValueRange {
     /// (the range is cut into `points` strata).
     #[serde(default = "two")]
     pub steps: usize,
+    /// Round each value to a whole number (a grain count drawn in a Latin hypercube).
+    /// Default false; a whole value is written as an integer either way (300 to 600 in 3
+    /// steps gives 300, 450, 600).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub integer: bool,
 }
 
 fn two() -> usize {
@@ -111,15 +116,11 @@ pub struct Fixed {
 }
 
 impl ValueRange {
-    /// Whether both ends are whole numbers: the values are then written as integers.
-    pub fn integral(&self) -> bool {
-        self.from.fract() == 0.0 && self.to.fract() == 0.0
-    }
-
-    /// The number as JSON: an integer where the range is integral.
+    /// The number as JSON: rounded with `integer`, and written as an integer when whole.
     pub fn json(&self, x: f64) -> Value {
-        if self.integral() && x.abs() < 9e15 {
-            Value::from(x.round() as i64)
+        let x = if self.integer { x.round() } else { x };
+        if x.fract() == 0.0 && x.abs() < 9e15 {
+            Value::from(x as i64)
         } else {
             Value::from(x)
         }

@@ -284,6 +284,12 @@ fn a_bad_pointer_or_an_invalid_variant_is_refused_before_anything_runs() {
             "parameters": [{"pointer": "/grains/0/count", "values": [150]}]}"#,
         &["spec.json:1:", "desing"],
     );
+    // a time step above the stability limit: `check` lets it pass, a run refuses it
+    refused(
+        r#"{"version": 1, "base": "drum.json",
+            "parameters": [{"pointer": "/run/dt_s", "values": [1e-5, 1e-2]}]}"#,
+        &["run 0001", "run.dt_s", "stability limit"],
+    );
     // a parameter named like an outcome column
     refused(
         r#"{"version": 1, "base": "drum.json",
@@ -374,5 +380,51 @@ fn collect_gives_a_silo_its_discharge_rate_and_leaves_what_it_does_not_measure_e
         assert!(t[1][col(c)].is_empty(), "{c}: {t:?}");
     }
     assert!(!t[0].iter().any(|h| h.starts_with("power_")), "{:?}", t[0]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_run_that_goes_unstable_is_recorded_and_the_others_go_on() {
+    let dir = tmp_dir("unstable");
+    std::fs::write(dir.join("drum.json"), DRUM).unwrap();
+    let spec = dir.join("spec.json");
+    // the second run's overlap limit is far below what the grains reach: the guard stops it
+    std::fs::write(
+        &spec,
+        r#"{"version": 1, "base": "drum.json",
+            "parameters": [{"pointer": "/run/max_overlap_over_d", "values": [0.2, 0.0001, 0.2]},
+                           {"pointer": "/run/seed", "values": [1, 1, 2]}],
+            "design": "zip"}"#,
+    )
+    .unwrap();
+    let out = dir.join("u");
+    let go = || {
+        run(mixdem()
+            .arg("sweep")
+            .arg(&spec)
+            .arg("--out")
+            .arg(&out)
+            .args(["--run", "--jobs", "2", "--quiet"]))
+    };
+    let o = go();
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("not completed: 0001 (unstable)"));
+    let t = outcomes(&out);
+    let status: Vec<&str> = t[1..].iter().map(|r| r[3].as_str()).collect();
+    assert_eq!(status, ["completed", "unstable", "completed"], "{t:?}");
+    // the next call runs nothing again: the same inputs would end the same way
+    let before = std::fs::read(out.join("runs/0001/run.json")).unwrap();
+    let o = go();
+    assert_eq!(o.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("3 of 3 runs already ended"));
+    assert_eq!(
+        std::fs::read(out.join("runs/0001/run.json")).unwrap(),
+        before
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

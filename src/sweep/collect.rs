@@ -102,7 +102,14 @@ fn outcomes(dir: &Path) -> Result<HashMap<String, String>, SweepError> {
     let mut out = HashMap::new();
     let run_json = dir.join("run.json");
     let Ok(text) = std::fs::read_to_string(&run_json) else {
-        out.insert("status".into(), "not run".into());
+        // a run refused at its start leaves only the log of `sweep --run`
+        let logged = std::fs::metadata(dir.join("log.txt")).is_ok_and(|m| m.len() > 0);
+        let status = if logged {
+            "refused (see log.txt)"
+        } else {
+            "not run"
+        };
+        out.insert("status".into(), status.into());
         return Ok(out);
     };
     let run: Value = serde_json::from_str(&text).map_err(|e| SweepError::Collect {

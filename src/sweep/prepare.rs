@@ -222,11 +222,14 @@ pub fn prepare(spec_path: &Path, dir: &Path, exe: &Path) -> Result<Prepared, Swe
         }
         let text = serde_json::to_string_pretty(&v).expect("a JSON value serializes") + "\n";
         let path = Prepared::run_dir(&dir, &id).join("scenario.json");
-        crate::scenario::load_str(&text, &path).map_err(|e| {
-            fail(format!(
-                "{e} (nothing was written: change the value in the spec, or the base)"
-            ))
-        })?;
+        let unwritten = "nothing was written: change the value in the spec, or the base";
+        let model = crate::scenario::load_str(&text, &path)
+            .map_err(|e| fail(format!("{e} ({unwritten})")))?;
+        // a fixed time step above the stability limit passes `check` but a run refuses it
+        // (the study's runs are not --allow-unstable): refused here, before any runs
+        let laws = crate::contact::PairTable::new(&model);
+        crate::run::timestep::choose(&model, &laws, false)
+            .map_err(|e| fail(format!("{}: {e} ({unwritten})", path.display())))?;
         let entry = RunEntry {
             id: id.clone(),
             values: columns

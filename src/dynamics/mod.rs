@@ -1,6 +1,7 @@
 //! Grain state, time integration, time-step limits and the per-contact force evaluation,
 //! shared by both backends.
 
+pub mod bodies;
 pub mod clumps;
 pub mod integrator;
 pub mod interact;

@@ -1,0 +1,260 @@
+//! A world of rigid bodies and joints stepped by Rapier's dynamics, with external loads.
+//!
+//! Each body's frame is its centre of mass (its mass properties are given there), so a
+//! load given as a force and a torque about the centre of mass is applied as is. Joints
+//! connect a body to the world (a fixed ground body at the origin): revolute (an axis
+//! through a point), prismatic (an axis) or fixed, with optional limits, a spring-damper
+//! on the joint's axis (Rapier's position motor: force = −k (q − rest) − c q̇) and a motor
+//! (a target speed with a maximum torque or force, or a prescribed torque or force).
+//!
+//! The motor's torque is read from the joint's motor impulse over Rapier's substep,
+//! dt / `num_solver_iterations` (the impulse Rapier keeps is the last substep's:
+//! `staged_island_solver/init.rs` of 0.36).
+
+use rapier3d_f64::parry::mass_properties::MassProperties;
+use rapier3d_f64::prelude::*;
+
+use super::mass::BodyMass;
+use crate::math::{Quat, Vec3};
+
+/// A body of a [`BodyWorld`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BodyId(pub usize);
+
+/// A joint's drive: a target speed with a bound on its torque (force), or a prescribed
+/// torque (force).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Motor {
+    /// Hold `target` (rad/s, or m/s on a prismatic joint) with at most `max` (N m, or N).
+    Speed {
+        /// Target speed.
+        target: f64,
+        /// Largest torque (force) the motor gives.
+        max: f64,
+    },
+    /// A constant torque (N m) or force (N) along the joint's axis.
+    Torque(f64),
+}
+
+/// How a body is held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointSpec {
+    /// Free in all six directions.
+    Free,
+    /// A hinge to the world about `axis` through `point_m`; `spring`: (k in N m/rad,
+    /// c in N m s/rad, rest angle in rad).
+    Revolute {
+        /// A point of the axis (m, world).
+        point_m: Vec3,
+        /// The axis (world, any length).
+        axis: Vec3,
+        /// Angle limits (rad).
+        limits: Option<[f64; 2]>,
+        /// Torsion spring-damper.
+        spring: Option<(f64, f64, f64)>,
+        /// Motor.
+        motor: Option<Motor>,
+    },
+    /// A slider to the world along `axis`; `spring`: (k in N/m, c in N s/m, rest in m).
+    Prismatic {
+        /// The axis (world, any length).
+        axis: Vec3,
+        /// Travel limits (m).
+        limits: Option<[f64; 2]>,
+        /// Spring-damper.
+        spring: Option<(f64, f64, f64)>,
+        /// Motor.
+        motor: Option<Motor>,
+    },
+    /// Welded to the world where it starts.
+    Fixed,
+}
+
+struct Body {
+    handle: RigidBodyHandle,
+    joint: Option<(ImpulseJointHandle, JointAxis, Vec3)>,
+    prescribed: Option<f64>,
+}
+
+/// Bodies and their joints.
+pub struct BodyWorld {
+    world: PhysicsWorld,
+    ground: RigidBodyHandle,
+    bodies: Vec<Body>,
+}
+
+/// The velocity motor's stiffness factor (1/s, Rapier's acceleration-based model): how
+/// fast a speed error is taken out, bounded by the motor's torque; large, so that the
+/// speed held under a load is the target (the error falls as 1/factor).
+const SPEED_FACTOR: f64 = 1e4;
+
+impl BodyWorld {
+    /// An empty world with `gravity` (m/s²), stepped by `dt_s`.
+    pub fn new(gravity: Vec3, dt_s: f64) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = gravity;
+        world.integration_parameters.dt = dt_s;
+        let ground = world.insert_body(RigidBodyBuilder::fixed());
+        BodyWorld {
+            world,
+            ground,
+            bodies: Vec::new(),
+        }
+    }
+
+    /// Add a body: its mass properties (`com_m` is where it starts), orientation,
+    /// velocity and spin, whether gravity acts on it, and how it is held.
+    pub fn add(
+        &mut self,
+        m: &BodyMass,
+        rotation: Quat,
+        (velocity, spin): (Vec3, Vec3),
+        gravity: bool,
+        joint: JointSpec,
+    ) -> BodyId {
+        let inertia = rapier3d_f64::math::Matrix::from_cols_array_2d(&m.inertia_kg_m2);
+        let props = MassProperties::with_inertia_matrix(Vec3::ZERO, m.mass_kg, inertia);
+        let rb = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(m.com_m, rotation))
+            .linvel(velocity)
+            .angvel(spin)
+            .gravity_scale(if gravity { 1.0 } else { 0.0 })
+            .additional_mass_properties(props)
+            .can_sleep(false)
+            .linear_damping(0.0)
+            .angular_damping(0.0);
+        let handle = self.world.insert_body(rb);
+        let local = |p: Vec3| rotation.inverse() * (p - m.com_m);
+        let dir = |a: Vec3| a.normalize();
+        let drive = |j: &mut GenericJoint,
+                     axis: JointAxis,
+                     spring: Option<(f64, f64, f64)>,
+                     motor: Option<Motor>| {
+            if let Some((k, c, rest)) = spring {
+                j.set_motor_model(axis, MotorModel::ForceBased);
+                j.set_motor_position(axis, rest, k, c);
+            }
+            if let Some(Motor::Speed { target, max }) = motor {
+                j.set_motor_model(axis, MotorModel::AccelerationBased);
+                j.set_motor_velocity(axis, target, SPEED_FACTOR);
+                j.set_motor_max_force(axis, max);
+            }
+        };
+        let (joint, prescribed) = match joint {
+            JointSpec::Free => (None, None),
+            JointSpec::Fixed => {
+                let j = FixedJointBuilder::new()
+                    .local_frame1(Pose::from_parts(m.com_m, rotation))
+                    .build();
+                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                (Some((h, JointAxis::LinX, Vec3::X)), None)
+            }
+            JointSpec::Revolute {
+                point_m,
+                axis,
+                limits,
+                spring,
+                motor,
+            } => {
+                let mut j = RevoluteJointBuilder::new(dir(axis))
+                    .local_anchor1(point_m)
+                    .local_anchor2(local(point_m))
+                    .build();
+                // the body's axis is the world's at the start
+                j.data.set_local_axis2(rotation.inverse() * dir(axis));
+                if let Some(l) = limits {
+                    j.data.set_limits(JointAxis::AngX, l);
+                }
+                drive(&mut j.data, JointAxis::AngX, spring, motor);
+                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                let torque = match motor {
+                    Some(Motor::Torque(t)) => Some(t),
+                    _ => None,
+                };
+                (Some((h, JointAxis::AngX, dir(axis))), torque)
+            }
+            JointSpec::Prismatic {
+                axis,
+                limits,
+                spring,
+                motor,
+            } => {
+                let mut j = PrismaticJointBuilder::new(dir(axis))
+                    .local_anchor1(m.com_m)
+                    .local_anchor2(Vec3::ZERO)
+                    .build();
+                j.data.set_local_axis2(rotation.inverse() * dir(axis));
+                if let Some(l) = limits {
+                    j.data.set_limits(JointAxis::LinX, l);
+                }
+                drive(&mut j.data, JointAxis::LinX, spring, motor);
+                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                let force = match motor {
+                    Some(Motor::Torque(t)) => Some(t),
+                    _ => None,
+                };
+                (Some((h, JointAxis::LinX, dir(axis))), force)
+            }
+        };
+        self.bodies.push(Body {
+            handle,
+            joint,
+            prescribed,
+        });
+        BodyId(self.bodies.len() - 1)
+    }
+
+    /// One step of `dt_s` with each body's external load (force in N, torque about its
+    /// centre of mass in N m; missing entries: none). The loads last this step only.
+    pub fn step(&mut self, loads: &[(Vec3, Vec3)]) {
+        for (k, b) in self.bodies.iter().enumerate() {
+            let (mut f, mut t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
+            if let (Some(p), Some((_, axis, dir))) = (b.prescribed, b.joint) {
+                match axis {
+                    JointAxis::AngX => t += p * dir,
+                    _ => f += p * dir,
+                }
+            }
+            let rb = &mut self.world.bodies[b.handle];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+            rb.add_force(f, true);
+            rb.add_torque(t, true);
+        }
+        self.world.step();
+    }
+
+    /// A body's centre of mass (m) and orientation.
+    pub fn pose(&self, id: BodyId) -> (Vec3, Quat) {
+        let rb = &self.world.bodies[self.bodies[id.0].handle];
+        (rb.translation(), *rb.rotation())
+    }
+
+    /// A body's velocity (m/s) and spin (rad/s).
+    pub fn velocity(&self, id: BodyId) -> (Vec3, Vec3) {
+        let rb = &self.world.bodies[self.bodies[id.0].handle];
+        (rb.linvel(), rb.angvel())
+    }
+
+    /// The torque (N m) or force (N) the joint's motor gave the body over the last step,
+    /// along the joint's axis: its impulse over Rapier's substep; a prescribed one as
+    /// given; None without a joint.
+    pub fn motor_torque(&self, id: BodyId) -> Option<f64> {
+        let b = &self.bodies[id.0];
+        if let Some(p) = b.prescribed {
+            return Some(p);
+        }
+        let (h, axis, _) = b.joint?;
+        let j = self.world.impulse_joints.get(h)?;
+        let motor = j.data.motors[axis as usize];
+        let p = &self.world.integration_parameters;
+        let substep = p.dt / p.num_solver_iterations.max(1) as f64;
+        // the impulse is the one on the ground (the joint's first body): the body gets
+        // its opposite
+        Some(-motor.impulse / substep)
+    }
+}
+
+#[cfg(test)]
+#[path = "world_tests.rs"]
+mod tests;

@@ -1,0 +1,196 @@
+//! The body world against closed forms: a compound pendulum's period, a sprung piston's
+//! frequency, a motor holding its speed or accelerating against a load.
+
+use super::{BodyWorld, JointSpec, Motor};
+use crate::dynamics::bodies::BodyMass;
+use crate::math::{Quat, Vec3};
+
+/// A solid sphere's mass properties at `c`.
+fn ball(m: f64, r: f64, c: Vec3) -> BodyMass {
+    let i = 0.4 * m * r * r;
+    BodyMass {
+        mass_kg: m,
+        com_m: c,
+        inertia_kg_m2: [[i, 0.0, 0.0], [0.0, i, 0.0], [0.0, 0.0, i]],
+    }
+}
+
+/// Times at which `x(t)` crosses zero upwards, interpolated.
+fn upward_crossings(xs: &[(f64, f64)]) -> Vec<f64> {
+    xs.windows(2)
+        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
+        .collect()
+}
+
+/// The mean period from the first to the last upward crossing.
+fn period(xs: &[(f64, f64)]) -> f64 {
+    let c = upward_crossings(xs);
+    assert!(c.len() >= 3, "too few swings: {c:?}");
+    (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64
+}
+
+#[test]
+fn a_hinged_pendulum_swings_with_its_closed_form_period_and_keeps_its_energy() {
+    // a 2 kg ball of 5 cm radius 0.3 m below a hinge about y; gravity −z
+    let (m, r, l, g) = (2.0, 0.05, 0.3, 9.81);
+    let dt = 1e-4;
+    let mut w = BodyWorld::new(Vec3::new(0.0, 0.0, -g), dt);
+    let theta0: f64 = 0.02;
+    let c = Vec3::new(l * theta0.sin(), 0.0, -l * theta0.cos());
+    let id = w.add(
+        &ball(m, r, c),
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        true,
+        JointSpec::Revolute {
+            point_m: Vec3::ZERO,
+            axis: Vec3::Y,
+            limits: None,
+            spring: None,
+            motor: None,
+        },
+    );
+    // I about the hinge: 2/5 m r² + m l²; T = 2π √(I / (m g l)) (1 + θ0²/16 + …)
+    let i_pivot = 0.4 * m * r * r + m * l * l;
+    let t_closed =
+        std::f64::consts::TAU * (i_pivot / (m * g * l)).sqrt() * (1.0 + theta0 * theta0 / 16.0);
+    let energy = |w: &BodyWorld| {
+        let (p, _) = w.pose(id);
+        let (v, s) = w.velocity(id);
+        0.5 * m * v.length_squared() + 0.5 * 0.4 * m * r * r * s.length_squared() + m * g * p.z
+    };
+    let e0 = energy(&w);
+    let swing = m * g * l * (1.0 - theta0.cos());
+    let mut xs = Vec::new();
+    let steps = (10.0 * t_closed / dt) as usize;
+    let mut worst: f64 = 0.0;
+    for k in 0..steps {
+        w.step(&[]);
+        xs.push(((k + 1) as f64 * dt, w.pose(id).0.x));
+        worst = worst.max((energy(&w) - e0).abs());
+    }
+    let t = period(&xs);
+    assert!(
+        (t / t_closed - 1.0).abs() < 1e-3,
+        "period {t} s against {t_closed} s"
+    );
+    // the hinge holds: the ball stays at l from it
+    let (p, _) = w.pose(id);
+    assert!((p.length() / l - 1.0).abs() < 1e-4, "{p}");
+    // energy: within 1% of the swing's, no drift over ten periods
+    assert!(
+        worst < 0.01 * swing,
+        "energy off by {worst} J of a {swing} J swing"
+    );
+}
+
+#[test]
+fn a_sprung_piston_oscillates_at_root_k_over_m() {
+    let (m, k) = (0.5, 200.0);
+    let dt = 1e-4;
+    let mut w = BodyWorld::new(Vec3::ZERO, dt);
+    let id = w.add(
+        &ball(m, 0.02, Vec3::new(0.0, 0.0, 0.01)),
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        false,
+        JointSpec::Prismatic {
+            axis: Vec3::Z,
+            limits: None,
+            spring: Some((k, 0.0, -0.01)),
+            motor: None,
+        },
+    );
+    let t_closed = std::f64::consts::TAU * (m / k).sqrt();
+    let mut xs = Vec::new();
+    for s in 0..(8.0 * t_closed / dt) as usize {
+        w.step(&[]);
+        xs.push(((s + 1) as f64 * dt, w.pose(id).0.z));
+    }
+    let t = period(&xs);
+    assert!(
+        (t / t_closed - 1.0).abs() < 1e-3,
+        "period {t} s against {t_closed} s"
+    );
+    // it slides on its axis only
+    let (p, _) = w.pose(id);
+    assert!(p.x.abs() < 1e-9 && p.y.abs() < 1e-9, "{p}");
+}
+
+/// A disc on a hinge about z driven by `motor` against a resisting torque `load` (N m);
+/// the spin after `secs`, and the motor's torque then.
+fn driven(motor: Motor, load: f64, secs: f64) -> (f64, f64, f64) {
+    let dt = 1e-4;
+    let mut w = BodyWorld::new(Vec3::ZERO, dt);
+    let (m, r) = (3.0, 0.1);
+    let i_axis = 0.5 * m * r * r;
+    let disc = BodyMass {
+        mass_kg: m,
+        com_m: Vec3::ZERO,
+        inertia_kg_m2: [
+            [0.25 * m * r * r, 0.0, 0.0],
+            [0.0, 0.25 * m * r * r, 0.0],
+            [0.0, 0.0, i_axis],
+        ],
+    };
+    let id = w.add(
+        &disc,
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        false,
+        JointSpec::Revolute {
+            point_m: Vec3::ZERO,
+            axis: Vec3::Z,
+            limits: None,
+            spring: None,
+            motor: Some(motor),
+        },
+    );
+    for _ in 0..(secs / dt).round() as usize {
+        w.step(&[(Vec3::ZERO, Vec3::new(0.0, 0.0, -load))]);
+    }
+    (w.velocity(id).1.z, w.motor_torque(id).unwrap(), i_axis)
+}
+
+#[test]
+fn a_motor_holds_its_speed_under_a_load_it_can_carry_and_accelerates_at_t_minus_load_over_i_when_it_cannot_reach_it()
+ {
+    let load = 0.4;
+    // 2 N m against 0.4: at 10 rad/s after 0.5 s (it gets there in 0.1 s), giving the load
+    let (spin, torque, _) = driven(
+        Motor::Speed {
+            target: 10.0,
+            max: 2.0,
+        },
+        load,
+        0.5,
+    );
+    assert!((spin / 10.0 - 1.0).abs() < 5e-3, "spin {spin}");
+    assert!(
+        (torque / load - 1.0).abs() < 5e-3,
+        "shaft torque {torque} against {load}"
+    );
+    // an unreachable target: full torque, α = (T − load)/I
+    let (spin, torque, i) = driven(
+        Motor::Speed {
+            target: 1e6,
+            max: 2.0,
+        },
+        load,
+        0.2,
+    );
+    let want = (2.0 - load) / i * 0.2;
+    assert!(
+        (spin / want - 1.0).abs() < 5e-3,
+        "spin {spin} against {want}"
+    );
+    assert!((torque / 2.0 - 1.0).abs() < 5e-3, "torque {torque}");
+    // a prescribed torque is what it says
+    let (spin, torque, i) = driven(Motor::Torque(1.0), load, 0.2);
+    assert!(
+        (spin / ((1.0 - load) / i * 0.2) - 1.0).abs() < 5e-3,
+        "spin {spin}"
+    );
+    assert_eq!(torque, 1.0);
+}

@@ -14,7 +14,9 @@
 use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::prelude::*;
 
+use super::contacts::{MaterialHook, PairCoefficients};
 use super::mass::BodyMass;
+use crate::geometry::mesh::TriMeshData;
 use crate::math::{Quat, Vec3};
 
 /// A body of a [`BodyWorld`].
@@ -76,11 +78,27 @@ struct Body {
     prescribed: Option<f64>,
 }
 
+/// A collider's shape, in its body's frame (centred on the centre of mass) or, fixed to
+/// the world, in the world's.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BodyShape {
+    /// A sphere of this radius (m) about the origin.
+    Ball(f64),
+    /// A box of these half-sides (m) about the origin.
+    Cuboid(Vec3),
+    /// The convex hull of a mesh's vertices (m) (a moving body's mesh: a rigid solver
+    /// needs a volume to push against).
+    Hull(TriMeshData),
+    /// A triangle mesh (m) as is (a wall fixed to the world).
+    Mesh(TriMeshData),
+}
+
 /// Bodies and their joints.
 pub struct BodyWorld {
     world: PhysicsWorld,
     ground: RigidBodyHandle,
     bodies: Vec<Body>,
+    hook: MaterialHook,
 }
 
 /// The velocity motor's stiffness factor (1/s, Rapier's acceleration-based model): how
@@ -99,7 +117,42 @@ impl BodyWorld {
             world,
             ground,
             bodies: Vec::new(),
+            hook: MaterialHook {
+                table: Vec::new(),
+                n: 0,
+            },
         }
+    }
+
+    /// The contact coefficients of each pair of materials, `n` × `n` row by row (a
+    /// collider's material indexes it).
+    pub fn set_pairs(&mut self, n: usize, table: Vec<PairCoefficients>) {
+        assert_eq!(table.len(), n * n, "an n × n pair table");
+        self.hook = MaterialHook { table, n };
+    }
+
+    /// Give body `id` (None: the world, fixed) a collider of `shape` and `material`. Its
+    /// mass stays the body's own (a collider adds none). None when a hull of the mesh
+    /// cannot be built (fewer than four points not in a plane).
+    pub fn add_collider(
+        &mut self,
+        id: Option<BodyId>,
+        shape: &BodyShape,
+        material: u32,
+    ) -> Option<()> {
+        let points = |m: &TriMeshData| m.vertices.clone();
+        let builder = match shape {
+            BodyShape::Ball(r) => ColliderBuilder::ball(*r),
+            BodyShape::Cuboid(h) => ColliderBuilder::cuboid(h.x, h.y, h.z),
+            BodyShape::Hull(m) => ColliderBuilder::convex_hull(&points(m))?,
+            BodyShape::Mesh(m) => ColliderBuilder::trimesh(points(m), m.triangles.clone()).ok()?,
+        }
+        .density(0.0)
+        .user_data(u128::from(material))
+        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
+        let parent = id.map_or(self.ground, |b| self.bodies[b.0].handle);
+        self.world.insert_collider(builder, Some(parent));
+        Some(())
     }
 
     /// Add a body: its mass properties (`com_m` is where it starts), orientation,
@@ -221,7 +274,7 @@ impl BodyWorld {
             rb.add_force(f, true);
             rb.add_torque(t, true);
         }
-        self.world.step();
+        self.world.step_with_events(&self.hook, &());
     }
 
     /// A body's centre of mass (m) and orientation.

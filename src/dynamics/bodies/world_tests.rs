@@ -194,3 +194,91 @@ fn a_motor_holds_its_speed_under_a_load_it_can_carry_and_accelerates_at_t_minus_
     );
     assert_eq!(torque, 1.0);
 }
+
+/// A world with gravity `g` over a fixed floor (its top at z = 0) and the pair
+/// coefficients of one material.
+fn over_floor(g: Vec3, k: crate::dynamics::bodies::PairCoefficients) -> BodyWorld {
+    use crate::dynamics::bodies::BodyShape;
+    let mut w = BodyWorld::new(g, 1e-4);
+    w.set_pairs(1, vec![k]);
+    let floor =
+        crate::geometry::generate::cuboid(Vec3::new(-2.0, -2.0, -0.1), Vec3::new(2.0, 2.0, 0.0));
+    w.add_collider(None, &BodyShape::Mesh(floor), 0).unwrap();
+    w
+}
+
+#[test]
+fn a_ball_bounces_off_a_body_with_the_pairs_restitution() {
+    use crate::dynamics::bodies::{BodyShape, PairCoefficients};
+    let (g, h, r, e) = (9.81, 0.2, 0.05, 0.5);
+    let k = PairCoefficients {
+        restitution: e,
+        mu_static: 0.3,
+        mu_dynamic: 0.3,
+    };
+    let mut w = over_floor(Vec3::new(0.0, 0.0, -g), k);
+    let id = w.add(
+        &ball(1.0, r, Vec3::new(0.0, 0.0, r + h)),
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        true,
+        JointSpec::Free,
+    );
+    w.add_collider(Some(id), &BodyShape::Ball(r), 0).unwrap();
+    // the fastest it rises after the first impact, against e √(2 g h)
+    let mut up: f64 = 0.0;
+    for _ in 0..(0.35 / 1e-4) as usize {
+        w.step(&[]);
+        up = up.max(w.velocity(id).0.z);
+    }
+    let want = e * (2.0 * g * h).sqrt();
+    assert!(
+        (up / want - 1.0).abs() < 0.01,
+        "rebound {up} m/s against {want}"
+    );
+}
+
+#[test]
+fn a_block_sticks_below_the_static_angle_and_slides_at_g_sin_minus_mu_dynamic_cos_above_it() {
+    use crate::dynamics::bodies::{BodyShape, PairCoefficients};
+    let k = PairCoefficients {
+        restitution: 0.0,
+        mu_static: 0.5,
+        mu_dynamic: 0.3,
+    };
+    let (g, m, a) = (9.81, 1.0, 0.05);
+    let cube = BodyMass {
+        mass_kg: m,
+        com_m: Vec3::new(0.0, 0.0, a),
+        inertia_kg_m2: [
+            [m * a * a * 8.0 / 12.0, 0.0, 0.0],
+            [0.0, m * a * a * 8.0 / 12.0, 0.0],
+            [0.0, 0.0, m * a * a * 8.0 / 12.0],
+        ],
+    };
+    // the incline as gravity tilted by θ from the floor's normal
+    let slide = |theta_deg: f64, secs: f64| {
+        let t = theta_deg.to_radians();
+        let mut w = over_floor(Vec3::new(g * t.sin(), 0.0, -g * t.cos()), k);
+        let id = w.add(
+            &cube,
+            Quat::IDENTITY,
+            (Vec3::ZERO, Vec3::ZERO),
+            true,
+            JointSpec::Free,
+        );
+        w.add_collider(Some(id), &BodyShape::Cuboid(Vec3::splat(a)), 0)
+            .unwrap();
+        for _ in 0..(secs / 1e-4) as usize {
+            w.step(&[]);
+        }
+        (w.velocity(id).0.x, t)
+    };
+    // tan 20° = 0.36: above μ_d, below μ_s: it sticks (it would slide on μ_d alone)
+    let (v, _) = slide(20.0, 0.3);
+    assert!(v.abs() < 1e-3, "slid at {v} m/s");
+    // tan 35° = 0.70: above μ_s, it slides, on μ_d
+    let (v, t) = slide(35.0, 0.3);
+    let want = g * (t.sin() - 0.3 * t.cos()) * 0.3;
+    assert!((v / want - 1.0).abs() < 0.01, "{v} m/s against {want}");
+}

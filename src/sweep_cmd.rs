@@ -90,8 +90,12 @@ fn start(
     ck: Option<f64>,
 ) -> anyhow::Result<Child> {
     let run = Prepared::run_dir(dir, id);
-    let log = std::fs::File::create(run.join("log.txt"))
-        .with_context(|| format!("creating {}", run.join("log.txt").display()))?;
+    // appended to: a resumed run's log keeps the stopped attempt's
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(run.join("log.txt"))
+        .with_context(|| format!("opening {}", run.join("log.txt").display()))?;
     let mut cmd = Command::new(exe);
     if resume {
         cmd.arg("resume").arg(&run);

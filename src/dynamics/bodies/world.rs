@@ -72,10 +72,40 @@ pub enum JointSpec {
     Fixed,
 }
 
+#[derive(serde::Serialize, serde::Deserialize)]
 struct Body {
     handle: RigidBodyHandle,
-    joint: Option<(ImpulseJointHandle, JointAxis, Vec3)>,
+    /// The joint, its driven axis (`JointAxis as u8`) and that axis in the world.
+    joint: Option<(ImpulseJointHandle, u8, Vec3)>,
     prescribed: Option<f64>,
+}
+
+/// What a checkpoint keeps of a world: all of Rapier's state (bodies, colliders, joints
+/// with their motors' impulses, islands, broad and narrow phases with their contacts), the
+/// bodies' joints and the pair table.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    world: PhysicsWorld,
+    ground: RigidBodyHandle,
+    bodies: Vec<Body>,
+    table: Vec<(f64, f64, f64)>,
+    n: usize,
+}
+
+/// A saved world could not be read back.
+#[derive(Debug, thiserror::Error)]
+#[error("the saved body world is damaged or of another version: {0}")]
+pub struct RestoreError(String);
+
+fn axis_of(k: u8) -> JointAxis {
+    match k {
+        0 => JointAxis::LinX,
+        1 => JointAxis::LinY,
+        2 => JointAxis::LinZ,
+        3 => JointAxis::AngX,
+        4 => JointAxis::AngY,
+        _ => JointAxis::AngZ,
+    }
 }
 
 /// A collider's shape, in its body's frame (centred on the centre of mass) or, fixed to
@@ -200,7 +230,7 @@ impl BodyWorld {
                     .local_frame1(Pose::from_parts(m.com_m, rotation))
                     .build();
                 let h = self.world.insert_impulse_joint(self.ground, handle, j);
-                (Some((h, JointAxis::LinX, Vec3::X)), None)
+                (Some((h, JointAxis::LinX as u8, Vec3::X)), None)
             }
             JointSpec::Revolute {
                 point_m,
@@ -224,7 +254,7 @@ impl BodyWorld {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, JointAxis::AngX, dir(axis))), torque)
+                (Some((h, JointAxis::AngX as u8, dir(axis))), torque)
             }
             JointSpec::Prismatic {
                 axis,
@@ -246,7 +276,7 @@ impl BodyWorld {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, JointAxis::LinX, dir(axis))), force)
+                (Some((h, JointAxis::LinX as u8, dir(axis))), force)
             }
         };
         self.bodies.push(Body {
@@ -263,7 +293,7 @@ impl BodyWorld {
         for (k, b) in self.bodies.iter().enumerate() {
             let (mut f, mut t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
             if let (Some(p), Some((_, axis, dir))) = (b.prescribed, b.joint) {
-                match axis {
+                match axis_of(axis) {
                     JointAxis::AngX => t += p * dir,
                     _ => f += p * dir,
                 }
@@ -275,6 +305,54 @@ impl BodyWorld {
             rb.add_torque(t, true);
         }
         self.world.step_with_events(&self.hook, &());
+    }
+
+    /// The whole world as bytes, for a checkpoint.
+    pub fn save(&self) -> Vec<u8> {
+        #[derive(serde::Serialize)]
+        struct SavedRef<'a> {
+            world: &'a PhysicsWorld,
+            ground: RigidBodyHandle,
+            bodies: &'a [Body],
+            table: Vec<(f64, f64, f64)>,
+            n: usize,
+        }
+        let table = self
+            .hook
+            .table
+            .iter()
+            .map(|k| (k.restitution, k.mu_static, k.mu_dynamic))
+            .collect();
+        postcard::to_stdvec(&SavedRef {
+            world: &self.world,
+            ground: self.ground,
+            bodies: &self.bodies,
+            table,
+            n: self.hook.n,
+        })
+        .expect("a body world serializes")
+    }
+
+    /// The world saved by [`Self::save`]: stepping it goes on as the saved one would have.
+    pub fn restore(bytes: &[u8]) -> Result<BodyWorld, RestoreError> {
+        let s: Saved = postcard::from_bytes(bytes).map_err(|e| RestoreError(e.to_string()))?;
+        Ok(BodyWorld {
+            world: s.world,
+            ground: s.ground,
+            bodies: s.bodies,
+            hook: MaterialHook {
+                table: s
+                    .table
+                    .into_iter()
+                    .map(|(restitution, mu_static, mu_dynamic)| PairCoefficients {
+                        restitution,
+                        mu_static,
+                        mu_dynamic,
+                    })
+                    .collect(),
+                n: s.n,
+            },
+        })
     }
 
     /// A body's centre of mass (m) and orientation.
@@ -299,7 +377,7 @@ impl BodyWorld {
         }
         let (h, axis, _) = b.joint?;
         let j = self.world.impulse_joints.get(h)?;
-        let motor = j.data.motors[axis as usize];
+        let motor = j.data.motors[axis_of(axis) as usize];
         let p = &self.world.integration_parameters;
         let substep = p.dt / p.num_solver_iterations.max(1) as f64;
         // the impulse is the one on the ground (the joint's first body): the body gets

@@ -282,3 +282,92 @@ fn a_block_sticks_below_the_static_angle_and_slides_at_g_sin_minus_mu_dynamic_co
     let want = g * (t.sin() - 0.3 * t.cos()) * 0.3;
     assert!((v / want - 1.0).abs() < 0.01, "{v} m/s against {want}");
 }
+
+#[test]
+fn a_saved_world_goes_on_bit_identically() {
+    use crate::dynamics::bodies::{BodyShape, PairCoefficients};
+    let k = PairCoefficients {
+        restitution: 0.5,
+        mu_static: 0.5,
+        mu_dynamic: 0.3,
+    };
+    // a ball bouncing on the floor (contacts in the narrow phase) and a motor-driven
+    // hinged arm with a spring-loaded slider (joints with motor impulses to warm-start)
+    let mut w = over_floor(Vec3::new(0.5, 0.0, -9.81), k);
+    let b = w.add(
+        &ball(1.0, 0.05, Vec3::new(0.0, 0.0, 0.2)),
+        Quat::IDENTITY,
+        (Vec3::new(0.3, 0.1, 0.0), Vec3::new(0.0, 2.0, 0.0)),
+        true,
+        JointSpec::Free,
+    );
+    w.add_collider(Some(b), &BodyShape::Ball(0.05), 0).unwrap();
+    let arm = w.add(
+        &ball(2.0, 0.05, Vec3::new(0.3, 1.0, 0.5)),
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        true,
+        JointSpec::Revolute {
+            point_m: Vec3::new(0.0, 1.0, 0.5),
+            axis: Vec3::Y,
+            limits: None,
+            spring: Some((5.0, 0.1, 0.0)),
+            motor: None,
+        },
+    );
+    let slider = w.add(
+        &ball(0.5, 0.02, Vec3::new(0.0, -1.0, 0.5)),
+        Quat::IDENTITY,
+        (Vec3::ZERO, Vec3::ZERO),
+        false,
+        JointSpec::Prismatic {
+            axis: Vec3::X,
+            limits: Some([-0.1, 0.1]),
+            spring: None,
+            motor: Some(Motor::Speed {
+                target: 0.5,
+                max: 0.2,
+            }),
+        },
+    );
+    let load = [
+        (Vec3::ZERO, Vec3::ZERO),
+        (Vec3::ZERO, Vec3::new(0.0, 0.3, 0.0)),
+    ];
+    for _ in 0..3000 {
+        w.step(&load);
+    }
+    let saved = w.save();
+    let state = |w: &BodyWorld| -> Vec<u64> {
+        [b, arm, slider]
+            .iter()
+            .flat_map(|&id| {
+                let ((p, q), (v, s)) = (w.pose(id), w.velocity(id));
+                let mut x = p.to_array().to_vec();
+                x.extend(q.to_array());
+                x.extend(v.to_array());
+                x.extend(s.to_array());
+                x.push(w.motor_torque(id).unwrap_or(0.0));
+                x
+            })
+            .map(f64::to_bits)
+            .collect()
+    };
+    for _ in 0..3000 {
+        w.step(&load);
+    }
+    let mut r = BodyWorld::restore(&saved).unwrap();
+    for _ in 0..3000 {
+        r.step(&load);
+    }
+    assert_eq!(state(&w), state(&r));
+    // the state was not trivial: the slider moved under its motor's 0.2 N (0.4 m/s²:
+    // 0.072 m in 0.6 s) and the ball left where it started
+    assert!(
+        (w.pose(slider).0.x - 0.072).abs() < 1e-3,
+        "{:?}",
+        w.pose(slider)
+    );
+    assert!(w.pose(b).0.x > 0.1, "{:?}", w.pose(b));
+    assert!(BodyWorld::restore(&saved[..saved.len() / 2]).is_err());
+}

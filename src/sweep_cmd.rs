@@ -39,12 +39,8 @@ pub fn sweep(
         Ok(s) => s,
         Err(e) => return report(e),
     };
-    let dir = study
-        .runs
-        .first()
-        .map(|r| Prepared::run_dir(out, &r.id))
-        .and_then(|d| d.parent().and_then(Path::parent).map(Path::to_path_buf))
-        .unwrap_or_else(|| out.to_path_buf());
+    // the folder as the job lines name it (prepare has made it)
+    let dir = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
     println!(
         "{}: {} runs prepared in {} (sweep.json, jobs.txt, slurm.sh)",
         spec.display(),

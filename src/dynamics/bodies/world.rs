@@ -75,8 +75,9 @@ pub enum JointSpec {
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Body {
     handle: RigidBodyHandle,
-    /// The joint, its driven axis (`JointAxis as u8`) and that axis in the world.
-    joint: Option<(ImpulseJointHandle, u8, Vec3)>,
+    /// The joint, its driven axis and that axis in the world (None for a fixed joint,
+    /// which drives nothing).
+    joint: Option<(ImpulseJointHandle, Option<(JointAxis, Vec3)>)>,
     prescribed: Option<f64>,
 }
 
@@ -96,17 +97,6 @@ struct Saved {
 #[derive(Debug, thiserror::Error)]
 #[error("the saved body world is damaged or of another version: {0}")]
 pub struct RestoreError(String);
-
-fn axis_of(k: u8) -> JointAxis {
-    match k {
-        0 => JointAxis::LinX,
-        1 => JointAxis::LinY,
-        2 => JointAxis::LinZ,
-        3 => JointAxis::AngX,
-        4 => JointAxis::AngY,
-        _ => JointAxis::AngZ,
-    }
-}
 
 /// A collider's shape, in its body's frame (centred on the centre of mass) or, fixed to
 /// the world, in the world's.
@@ -230,7 +220,7 @@ impl BodyWorld {
                     .local_frame1(Pose::from_parts(m.com_m, rotation))
                     .build();
                 let h = self.world.insert_impulse_joint(self.ground, handle, j);
-                (Some((h, JointAxis::LinX as u8, Vec3::X)), None)
+                (Some((h, None)), None)
             }
             JointSpec::Revolute {
                 point_m,
@@ -254,7 +244,7 @@ impl BodyWorld {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, JointAxis::AngX as u8, dir(axis))), torque)
+                (Some((h, Some((JointAxis::AngX, dir(axis))))), torque)
             }
             JointSpec::Prismatic {
                 axis,
@@ -276,7 +266,7 @@ impl BodyWorld {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, JointAxis::LinX as u8, dir(axis))), force)
+                (Some((h, Some((JointAxis::LinX, dir(axis))))), force)
             }
         };
         self.bodies.push(Body {
@@ -292,8 +282,8 @@ impl BodyWorld {
     pub fn step(&mut self, loads: &[(Vec3, Vec3)]) {
         for (k, b) in self.bodies.iter().enumerate() {
             let (mut f, mut t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
-            if let (Some(p), Some((_, axis, dir))) = (b.prescribed, b.joint) {
-                match axis_of(axis) {
+            if let (Some(p), Some((_, Some((axis, dir))))) = (b.prescribed, b.joint) {
+                match axis {
                     JointAxis::AngX => t += p * dir,
                     _ => f += p * dir,
                 }
@@ -369,15 +359,17 @@ impl BodyWorld {
 
     /// The torque (N m) or force (N) the joint's motor gave the body over the last step,
     /// along the joint's axis: its impulse over Rapier's substep; a prescribed one as
-    /// given; None without a joint.
+    /// given; None without a driven joint.
     pub fn motor_torque(&self, id: BodyId) -> Option<f64> {
         let b = &self.bodies[id.0];
         if let Some(p) = b.prescribed {
             return Some(p);
         }
-        let (h, axis, _) = b.joint?;
+        let (h, Some((axis, _))) = b.joint? else {
+            return None;
+        };
         let j = self.world.impulse_joints.get(h)?;
-        let motor = j.data.motors[axis_of(axis) as usize];
+        let motor = j.data.motors[axis as usize];
         let p = &self.world.integration_parameters;
         let substep = p.dt / p.num_solver_iterations.max(1) as f64;
         // the impulse is the one on the ground (the joint's first body): the body gets

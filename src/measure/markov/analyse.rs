@@ -189,6 +189,7 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
     let clock = std::time::Instant::now();
     let (grid, keys) = label(track, o.frame, o.cell_m);
     // the lag
+    let turns = o.period_s.map_or(0, |p| whole_turns(p, span(&w, dt)));
     let (lag, tau_from) = match (o.tau_s, o.frame, o.period_s) {
         (Some(t), _, _) => {
             if !above(t, 0.0) {
@@ -197,10 +198,10 @@ pub fn analyse(track: &Track, o: &Options) -> Result<Analysis, MarkovError> {
             ((t / dt).round().max(1.0) as usize, "given")
         }
         (None, Frame::Vessel, Some(p)) => ((p / dt).round().max(1.0) as usize, "one vessel period"),
-        (None, Frame::Lab, Some(p)) if whole_turns(p, span(&w, dt)) > 0 => {
-            let lag = whole_turns(p, span(&w, dt)) as f64 * p;
-            ((lag / dt).round().max(1.0) as usize, "whole turns")
-        }
+        (None, Frame::Lab, Some(p)) if turns > 0 => (
+            ((turns as f64 * p) / dt).round().max(1.0) as usize,
+            "whole turns",
+        ),
         (None, _, _) => {
             let d = Data {
                 keys: &keys,

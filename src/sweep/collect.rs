@@ -10,7 +10,8 @@
 //! the bulk packing fraction at the end (`run.json`); where a sink removes grains, the steady discharge rate and its error
 //! from 0.3 s after the orifice opens (or from half the run) to the end
 //! (`measure::beverloo::steady_rate`); and the Markov model's predicted mixing time
-//! with its band (`markov.json` where `mixdem markov` refitted it, else `run.json`).
+//! with its band, and the DEM's time on the model's cells (`markov.json` where `mixdem
+//! markov` refitted it, else `run.json`).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -32,7 +33,7 @@ pub const HEAD: [&str; 6] = [
 ];
 
 /// Columns of the outcomes after the wall powers.
-pub const TAIL: [&str; 9] = [
+pub const TAIL: [&str; 10] = [
     "dissipation_W",
     "froude",
     "angle_deg",
@@ -42,6 +43,7 @@ pub const TAIL: [&str; 9] = [
     "mixing_time_predicted_s",
     "predicted_low_s",
     "predicted_high_s",
+    "mixing_time_dem_same_cells_s",
 ];
 
 /// The table: headers, then one row of cells per run.
@@ -227,6 +229,11 @@ fn outcomes(dir: &Path) -> Result<HashMap<String, String>, SweepError> {
     out.insert(
         "predicted_high_s".into(),
         cell(markov["mixing_time_band_s"][1].as_f64()),
+    );
+    // the DEM's own time on the model's cells: what the prediction is checked against
+    out.insert(
+        "mixing_time_dem_same_cells_s".into(),
+        cell(markov["mixing_time_dem_s"].as_f64()),
     );
     Ok(out)
 }

@@ -114,9 +114,22 @@ pub struct RunReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub markov: Option<serde_json::Value>,
     /// The bulk packing fraction at the end (`measure::packing_fraction`: the grains'
-    /// extent less two diameters from each side and the top); None where the bed is too
-    /// thin for a bulk region.
+    /// extent less two diameters from each side and the top); None where that box does
+    /// not sample a bed: too thin for it, a turning wall's bed (a crescent, the box holding
+    /// the void above it), or grains gone through a sink (a draining silo's stream).
     pub packing_fraction_end: Option<f64>,
+}
+
+/// [`RunReport::packing_fraction_end`] of `state`.
+fn bed_packing(model: &Model, state: &crate::dynamics::GrainState) -> Option<f64> {
+    let turning = model
+        .walls
+        .iter()
+        .any(|w| matches!(w.motion, Some(crate::model::Motion::Rotation { .. })));
+    if turning || state.removed_count > 0 {
+        return None;
+    }
+    crate::measure::packing_fraction(&state.x, &state.radius)
 }
 
 /// The backend of `kind` for `model`.
@@ -389,7 +402,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
         ke_final_j: at.ke_now_j,
         mixing_time_s: obs.mixing_time(),
         markov,
-        packing_fraction_end: crate::measure::packing_fraction(&sim.state.x, &sim.state.radius),
+        packing_fraction_end: bed_packing(model, &sim.state),
     };
     write_run_json(model, opts, &dt, &needs, Some(&report))?;
     Ok(report)

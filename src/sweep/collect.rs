@@ -6,8 +6,8 @@
 //! of each moving wall over the last half of the run, `power_<wall>_W` (`walls.csv`, a
 //! box's faces summed), and the contacts' dissipation over it, `dissipation_W`
 //! (`energy.csv`); where a vessel turns, the Froude number at the end and the mean
-//! dynamic angle over the last half (`drum.csv`); where none does and no grain left,
-//! the bulk packing fraction at the end (`run.json`); where a sink removes grains, the steady discharge rate and its error
+//! dynamic angle over the last half (`drum.csv`); the bulk packing fraction at the end
+//! where the run reports one (`run.json`: not where a wall turns or grains left); where a sink removes grains, the steady discharge rate and its error
 //! from 0.3 s after the orifice opens (or from half the run) to the end
 //! (`measure::beverloo::steady_rate`); and the Markov model's predicted mixing time
 //! with its band, and the DEM's time on the model's cells (`markov.json` where `mixdem
@@ -128,19 +128,11 @@ fn outcomes(dir: &Path) -> Result<HashMap<String, String>, SweepError> {
     let t_end = rep["time_s"].as_f64();
     out.insert("t_end_s".into(), cell(t_end));
     out.insert("mixing_time_s".into(), cell(rep["mixing_time_s"].as_f64()));
-    // a box-shaped bulk region measures a flat bed at rest, not the crescent of a turning
-    // vessel's bed (its box holds the void above it) nor a silo's draining grains
-    let summary = table(&dir.join("summary.csv"))?;
-    let drained = summary
-        .last()
-        .and_then(|r| num(r, "removed"))
-        .is_some_and(|n| n > 0.0);
-    if !dir.join("drum.csv").exists() && !drained {
-        out.insert(
-            "packing_fraction".into(),
-            cell(rep["packing_fraction_end"].as_f64()),
-        );
-    }
+    // null where the run's box does not sample a bed (a turning vessel, a draining silo)
+    out.insert(
+        "packing_fraction".into(),
+        cell(rep["packing_fraction_end"].as_f64()),
+    );
     let mixing = table(&dir.join("mixing.csv"))?;
     out.insert(
         "lacey_end".into(),
@@ -195,7 +187,7 @@ fn outcomes(dir: &Path) -> Result<HashMap<String, String>, SweepError> {
         cell(mean(late(&drum).iter().filter_map(|r| num(r, "angle_deg")))),
     );
     if scenario["run"].get("sink_below_z_m").is_some() {
-        let curve: Vec<(f64, f64)> = summary
+        let curve: Vec<(f64, f64)> = table(&dir.join("summary.csv"))?
             .iter()
             .filter_map(|r| Some((num(r, "t_s")?, num(r, "removed_kg")?)))
             .collect();

@@ -42,6 +42,7 @@ fn bed_on_mesh_floor() -> mixdem::model::Model {
     }
     let triangles = (0..8u32).map(|k| [0, 1 + k, 1 + (k + 1) % 8]).collect();
     m.walls[0] = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "mesh floor".into(),
@@ -275,6 +276,7 @@ fn rotating_drum_spins_a_grain_up_to_no_slip() {
         Vec3::ZERO,
     );
     let drum = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "drum".into(),

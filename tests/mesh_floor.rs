@@ -98,6 +98,7 @@ fn sim_on(floor: Option<Arc<TriMeshData>>, x: Vec3, v: Vec3, w: Vec3, gravity: V
     let wall = match floor {
         None => plane(Vec3::ZERO, Vec3::Z, 1),
         Some(mesh) => Wall {
+            dynamics: None,
             removed_at_s: None,
             motion: None,
             name: "mesh".into(),

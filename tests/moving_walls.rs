@@ -52,6 +52,7 @@ fn drum(segments: Option<u32>) -> Model {
         name: "drum".into(),
         material: 1,
         shape,
+        dynamics: None,
         removed_at_s: None,
         motion: Some(spin),
     };
@@ -182,6 +183,7 @@ fn no_grain_crosses_a_thin_blade_at_ten_metres_a_second() {
             )),
             source: "blade".into(),
         },
+        dynamics: None,
         removed_at_s: None,
         motion: Some(Motion::Rotation {
             point: Vec3::ZERO,
@@ -204,6 +206,7 @@ fn no_grain_crosses_a_thin_blade_at_ten_metres_a_second() {
             orifice_opens_at_s: 0.0,
             angular_velocity_rad_s: 0.0,
         },
+        dynamics: None,
         removed_at_s: None,
         motion: None,
     };

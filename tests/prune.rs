@@ -159,6 +159,7 @@ fn zero_rolling_friction_and_frictionless_walls_pruned_equal_unpruned() {
 fn mesh_wall() -> Wall {
     use mixdem::geometry::mesh::TriMeshData;
     Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "mesh".into(),

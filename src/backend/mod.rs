@@ -12,6 +12,19 @@ use crate::dynamics::ledger::Ledger;
 use crate::dynamics::{GrainState, Interactions, VelocityVerlet};
 pub use engine::{Histories, StopTest};
 
+/// Where a body wall is for the next evaluation ([`Backend::drive_wall`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyKinematics {
+    /// The frame its shape (as given at t = 0) is evaluated in.
+    pub pose: crate::model::Pose,
+    /// Its centre of mass (m).
+    pub com: crate::math::Vec3,
+    /// The centre of mass's velocity (m/s).
+    pub velocity: crate::math::Vec3,
+    /// Angular velocity (rad/s).
+    pub spin: crate::math::Vec3,
+}
+
 /// A way of finding every contact of the current positions and evaluating it.
 pub trait Backend: Send {
     /// Short name used in outputs (`rapier`, `kernel`).
@@ -43,6 +56,11 @@ pub trait Backend: Send {
     /// Take up `h` (from [`Self::histories`]) at the state `s` it was saved with, so the
     /// run goes on as if it had not stopped.
     fn restore(&mut self, h: Histories, s: &GrainState);
+
+    /// Place body wall `wall` (a wall with `dynamics`) for the next evaluation: its pose
+    /// at the positions' time, its centre of mass, velocity and spin. Ignored for a wall
+    /// that is not a body.
+    fn drive_wall(&mut self, wall: usize, k: BodyKinematics);
 
     /// Up to `n` whole steps of `integ` in one go on the backend's threads (which then
     /// enter the work once, not once per step and phase); with a `stop` test, stops after

@@ -74,6 +74,7 @@ pub fn bed_model() -> Model {
         mu_rolling: 0.0,
     };
     let plane = |name: &str, point: Vec3, normal: Vec3| Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: name.into(),
@@ -172,6 +173,7 @@ pub fn blade_model() -> Model {
         .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
         .collect();
     m.walls.push(Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "blade".into(),

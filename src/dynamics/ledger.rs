@@ -149,6 +149,19 @@ impl WallLoad {
         self.work += o.work;
     }
 
+    /// What the wall gave the grains since `before` (an earlier value of this load):
+    /// impulse (N s) and angular impulse about its reference point (N m s), each the
+    /// exact difference of the fixed-point sums.
+    pub fn since(&self, before: &WallLoad) -> (Vec3, Vec3) {
+        let d = |a: [i128; 3], b: [i128; 3]| {
+            Vec3::from_array(std::array::from_fn(|k| to_si(a[k] - b[k])))
+        };
+        (
+            d(self.impulse, before.impulse),
+            d(self.angular, before.angular),
+        )
+    }
+
     /// Impulse the wall gave the grains (N s).
     pub fn impulse(&self) -> Vec3 {
         Vec3::from_array(self.impulse.map(to_si))

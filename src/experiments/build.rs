@@ -96,6 +96,7 @@ pub fn model(
 /// A plane wall of material `material`.
 pub fn plane(point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "plane".into(),

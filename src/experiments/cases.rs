@@ -372,6 +372,7 @@ pub fn drum_model(omega: f64, count: usize, wall_mu: (f64, f64)) -> Model {
         }
     }
     let drum = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "drum".into(),

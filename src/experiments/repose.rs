@@ -80,6 +80,7 @@ pub fn repose_model(mu_s: f64, mu_r: f64, count: usize, seed: u64) -> Model {
         layer += 1;
     }
     let funnel = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "funnel".into(),
@@ -96,6 +97,7 @@ pub fn repose_model(mu_s: f64, mu_r: f64, count: usize, seed: u64) -> Model {
         },
     };
     let plate = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "plate".into(),

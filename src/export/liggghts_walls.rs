@@ -92,6 +92,12 @@ pub(crate) fn export_walls(
             what,
             fix,
         };
+        if w.dynamics.is_some() {
+            return Err(err(
+                "is a body (dynamics), which LIGGGHTS 3.8 has no joints or motors for".into(),
+                "export the scene without the body's dynamics (a fixed wall), or run it in mixdem",
+            ));
+        }
         if w.motion.is_some() {
             return Err(err(
                 "has a prescribed motion, which the export does not translate yet".into(),

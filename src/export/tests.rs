@@ -25,6 +25,7 @@ fn material(name: &str, young: f64, e: f64, mu_s: f64, mu_d: f64) -> Material {
 
 fn plane(name: &str, point: Vec3, normal: Vec3, material: u16) -> Wall {
     Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: name.into(),
@@ -187,6 +188,7 @@ fn export_writes_input_data_and_dump_folder() {
 /// The silo of the cylinder tests: a flat bottom with an orifice opening at `opens_at_s`.
 fn silo_wall(opens_at_s: f64) -> Wall {
     Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "silo".into(),
@@ -210,6 +212,7 @@ fn cylinders_and_meshes() {
     m.walls = vec![
         silo_wall(0.0),
         Wall {
+            dynamics: None,
             removed_at_s: None,
             motion: None,
             name: "tube".into(),
@@ -226,6 +229,7 @@ fn cylinders_and_meshes() {
             },
         },
         Wall {
+            dynamics: None,
             removed_at_s: None,
             motion: None,
             name: "drum".into(),
@@ -242,6 +246,7 @@ fn cylinders_and_meshes() {
             },
         },
         Wall {
+            dynamics: None,
             removed_at_s: None,
             motion: None,
             name: "tri".into(),
@@ -313,6 +318,7 @@ fn unsupported_models_are_refused_with_the_reason() {
 
     let mut m = base.clone();
     m.walls = vec![Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "lying".into(),

@@ -49,6 +49,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
         *p += Vec3::new(0.05, 0.05, 0.0);
     }
     let silo = |name: &str, radius_m: f64, orifice_radius_m: f64| Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: name.into(),
@@ -73,6 +74,7 @@ fn liggghts_reads_cylinders_meshes_and_rolling() {
         triangles: vec![[0, 1, 2]],
     };
     let floor = Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "catch".into(),
@@ -111,6 +113,7 @@ fn liggghts_turns_a_rotating_cylinder_the_same_way() {
     }
     m.grains.velocity.iter_mut().for_each(|v| *v = Vec3::ZERO);
     m.walls = vec![Wall {
+        dynamics: None,
         removed_at_s: None,
         motion: None,
         name: "turntable".into(),

@@ -84,6 +84,9 @@ fn triangles(p: &Params<'_>) -> (f64, &'static str) {
         "v_blender" => (12.0 * s, "segments"),
         "tote" => (32.0, "side_m"),
         "flat_blade" => (4.0 * s + 24.0, "segments"),
+        "ball" => (s * s, "segments"),
+        "block" => (12.0, "size_x_m"),
+        "rod" => (4.0 * s, "segments"),
         "ribbon" => {
             let steps = (s * n("turns")).ceil().max(8.0);
             let t = 6.0 * s + 8.0 * steps + 8.0 + 64.0 + 12.0 * n("spokes");

@@ -137,6 +137,35 @@ pub const KINDS: &[Kind] = &[
         parts: &["vessel", "impeller"],
     },
     Kind {
+        name: "ball",
+        doc: "solid sphere about the origin, facing out: a body (`dynamics`)",
+        params: &[
+            ("radius_m", 0.02, "radius"),
+            ("segments", 32.0, "facets round the equator"),
+        ],
+        parts: &["body"],
+    },
+    Kind {
+        name: "block",
+        doc: "solid box centred on the origin, facing out: a body (`dynamics`)",
+        params: &[
+            ("size_x_m", 0.04, "side along x"),
+            ("size_y_m", 0.04, "side along y"),
+            ("size_z_m", 0.04, "side along z"),
+        ],
+        parts: &["body"],
+    },
+    Kind {
+        name: "rod",
+        doc: "solid cylinder about z centred on the origin, facing out: a body (`dynamics`)",
+        params: &[
+            ("radius_m", 0.02, "radius"),
+            ("length_m", 0.04, "length along z"),
+            ("segments", 32.0, "facets around the axis"),
+        ],
+        parts: &["body"],
+    },
+    Kind {
         name: "silo",
         doc: "flat-bottomed cylindrical silo about z with a central orifice",
         params: &[
@@ -278,9 +307,51 @@ pub fn generate(
         "tote" => vec![("vessel", tote(&p)?)],
         "flat_blade" => flat_blade(&p)?,
         "ribbon" => ribbon(&p)?,
+        "ball" => vec![("body", ball(&p))],
+        "block" => vec![("body", block(&p))],
+        "rod" => vec![("body", rod(&p))],
         _ => vec![("vessel", silo(&p)?)],
     };
     Ok(parts)
+}
+
+/// A sphere of `radius_m` about the origin: a revolved half circle, `segments` round and
+/// half as many from pole to pole.
+fn ball(p: &Params<'_>) -> TriMeshData {
+    let (r, n) = (p.get("radius_m"), p.count("segments"));
+    let rings = (n / 2).max(4);
+    let profile: Vec<(f64, f64)> = (0..=rings)
+        .map(|k| {
+            let a = PI * f64::from(k) / f64::from(rings);
+            // from the south pole up; exact zeros at the poles make one vertex each
+            let rad = if k == 0 || k == rings {
+                0.0
+            } else {
+                r * a.sin()
+            };
+            (rad, -r * a.cos())
+        })
+        .collect();
+    revolve(&Frame::new(Vec3::ZERO, Vec3::Z), &profile, n, 0.0, true)
+}
+
+/// A box of the given sides centred on the origin.
+fn block(p: &Params<'_>) -> TriMeshData {
+    let h = [p.get("size_x_m"), p.get("size_y_m"), p.get("size_z_m")].map(|s| 0.5 * s);
+    oriented_box(Vec3::ZERO, [Vec3::X, Vec3::Y, Vec3::Z], h)
+}
+
+/// A cylinder of `radius_m` and `length_m` about z, centred on the origin, capped.
+fn rod(p: &Params<'_>) -> TriMeshData {
+    let (r, l) = (p.get("radius_m"), p.get("length_m"));
+    let profile = [(0.0, -0.5 * l), (r, -0.5 * l), (r, 0.5 * l), (0.0, 0.5 * l)];
+    revolve(
+        &Frame::new(Vec3::ZERO, Vec3::Z),
+        &profile,
+        p.count("segments"),
+        0.0,
+        true,
+    )
 }
 
 /// One part of a generated mixer.
@@ -291,6 +362,8 @@ pub fn generate_part(
 ) -> Result<TriMeshData, GenerateError> {
     let k = kind(name)?;
     let mut parts = generate(name, given)?;
+    // no part named: the kind's first
+    let part = if part.is_empty() { k.parts[0] } else { part };
     match parts.iter().position(|(p, _)| *p == part) {
         Some(i) => Ok(parts.swap_remove(i).1),
         None => Err(GenerateError::UnknownPart {

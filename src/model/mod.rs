@@ -4,6 +4,7 @@
 //! what a backend is built from. Everything is in SI units. Nothing here knows about JSON
 //! (that is `scenario/`) or about Rapier (that is `backend/`).
 
+mod bodies;
 pub mod clumps;
 mod grains;
 mod laws;
@@ -11,6 +12,7 @@ mod measures;
 mod motion;
 mod walls;
 
+pub use bodies::{BodyMass, Dynamics, JointSpec, Motor};
 pub use clumps::{ClumpSet, ClumpTemplate, NO_CLUMP};
 pub use grains::{GrainSet, Species};
 pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};

@@ -63,9 +63,18 @@ pub struct Wall {
     /// Prescribed motion; None: the wall stays where it is (a cylinder's own
     /// `angular_velocity_rad_s` turns it in place).
     pub motion: Option<super::Motion>,
+    /// Moved by the grains, gravity and a joint instead (a body): None for a wall that
+    /// stays or moves as prescribed.
+    #[serde(skip)]
+    pub dynamics: Option<Box<super::Dynamics>>,
 }
 
 impl Wall {
+    /// Whether the wall moves: a prescribed motion or a body's.
+    pub fn moves(&self) -> bool {
+        self.motion.is_some() || self.dynamics.is_some()
+    }
+
     /// The wall's angular velocity at `t` (rad/s): its motion's and a cylinder's own spin
     /// (carried round by the motion). The engine's `EngineWall::spin` is the same, from the
     /// pose it has already computed for the step.
@@ -85,8 +94,15 @@ impl Wall {
     }
 
     /// The fixed point the wall's torque is taken about (m): its rotation's point, else a
-    /// cylinder's base, else the origin.
+    /// cylinder's base, else the origin; a body's hinge point, else its centre of mass at
+    /// the start.
     pub fn reference_point(&self) -> Vec3 {
+        if let Some(d) = &self.dynamics {
+            return match d.joint {
+                super::JointSpec::Revolute { point_m, .. } => point_m,
+                _ => d.mass.com_m,
+            };
+        }
         match (&self.motion, &self.shape) {
             (Some(Motion::Rotation { point, .. }), _) => *point,
             (_, WallShape::Cylinder { base, .. }) => *base,
@@ -95,8 +111,14 @@ impl Wall {
     }
 
     /// The axis (unit) the wall's torque is reported about: its rotation's axis, else a
-    /// cylinder's axis; None otherwise.
+    /// cylinder's axis, or a body's hinge axis; None otherwise.
     pub fn torque_axis(&self) -> Option<Vec3> {
+        if let Some(d) = &self.dynamics {
+            return match d.joint {
+                super::JointSpec::Revolute { axis, .. } => Some(axis.normalize()),
+                _ => None,
+            };
+        }
         match (&self.motion, &self.shape) {
             (Some(Motion::Rotation { axis, .. }), _) => Some(*axis),
             (_, WallShape::Cylinder { axis, .. }) => Some(*axis),

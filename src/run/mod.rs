@@ -1,5 +1,6 @@
 //! Running a model: the simulation, the time-step choice, outputs and the stability guard.
 
+pub mod bodies;
 pub mod checkpoint;
 pub mod driver;
 pub mod folder;

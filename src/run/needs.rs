@@ -82,7 +82,7 @@ impl Needs {
             rolling,
             rotation: tangential || rolling || !model.grains.clumps.is_empty(),
             losses: model.walls.iter().any(|w| {
-                w.motion.is_some()
+                w.moves()
                     || matches!(w.shape, WallShape::Cylinder { angular_velocity_rad_s, .. } if angular_velocity_rad_s != 0.0)
             }),
             ..Self::unpruned(model)

@@ -1,6 +1,7 @@
 //! A simulation: state, laws, integrator and a backend, stepped together.
 
 use super::Needs;
+use super::bodies::Bodies;
 use crate::backend::{Backend, StopTest};
 use crate::contact::PairTable;
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
@@ -20,6 +21,8 @@ pub struct Simulation {
     pub backend: Box<dyn Backend>,
     /// What the run computes (see [`super::needs`]).
     pub needs: Needs,
+    /// The bodies moved by the grains (`run::bodies`), if the scene has any.
+    pub bodies: Option<Bodies>,
 }
 
 impl Simulation {
@@ -57,6 +60,7 @@ impl Simulation {
             },
             backend,
             needs,
+            bodies: Bodies::of(model, dt),
         };
         sim.backend
             .compute_forces(&mut sim.state, &mut sim.interactions);
@@ -64,8 +68,19 @@ impl Simulation {
         sim
     }
 
-    /// Advance one time step (on the backend's threads).
+    /// Advance one time step (on the backend's threads), the bodies with it.
     pub fn step(&mut self) {
+        if let Some(b) = self.bodies.as_mut() {
+            b.before_step(self.backend.as_mut());
+        }
+        self.step_grains();
+        if let Some(b) = self.bodies.as_mut() {
+            b.after_step(&self.backend.ledger());
+        }
+    }
+
+    /// Advance the grains one time step.
+    fn step_grains(&mut self) {
         let integrator = self.integrator;
         match self.backend.pool() {
             Some(pool) => {
@@ -94,9 +109,11 @@ impl Simulation {
     /// called by every member of the team and must not keep state.
     pub fn advance(&mut self, n: u64, stop: Option<StopTest<'_>>) -> u64 {
         let integ = self.integrator;
-        if let Some(k) =
-            self.backend
-                .advance(&mut self.state, &mut self.interactions, &integ, n, stop)
+        // bodies move between steps: one at a time
+        if self.bodies.is_none()
+            && let Some(k) =
+                self.backend
+                    .advance(&mut self.state, &mut self.interactions, &integ, n, stop)
         {
             return k;
         }

@@ -34,6 +34,10 @@ pub struct WallSpec {
     /// Prescribed motion of the whole wall. Default: none (the wall stays put).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motion: Option<MotionSpec>,
+    /// Make a mesh wall a body, moved by the grains, gravity and a joint (instead of
+    /// `motion`). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<super::file_bodies::DynamicsSpec>,
 }
 
 /// A wall's prescribed motion: exactly one of `rotation`, `translation` or `oscillation`.
@@ -186,8 +190,8 @@ pub struct MeshWallSpec {
 pub struct GenerateSpec {
     /// drum, mill, double_cone, v_blender, tote, flat_blade, ribbon or silo.
     pub kind: String,
-    /// The part: "vessel" (every kind) or "impeller" (flat_blade, ribbon). Default
-    /// "vessel".
+    /// The part: "vessel" (the mixers), "impeller" (flat_blade, ribbon) or "body" (ball,
+    /// block, rod). Default: the kind's first part ("vessel" for a mixer).
     #[serde(default = "default_part")]
     pub part: String,
     /// Parameters by name (`mixdem mesh` lists them with their defaults and units).
@@ -196,7 +200,7 @@ pub struct GenerateSpec {
 }
 
 fn default_part() -> String {
-    "vessel".into()
+    String::new()
 }
 
 fn default_scale() -> f64 {

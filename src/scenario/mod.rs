@@ -20,9 +20,11 @@
 //!
 //! [`Model`]: crate::model::Model
 
+mod bodies;
 mod clumps;
 mod draws;
 pub mod file;
+pub mod file_bodies;
 mod file_choice;
 mod file_clumps;
 mod file_grains;

@@ -72,15 +72,24 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
             Some(m) => Some(motion(cx, &format!("{base}.motion"), m, w)?),
             None => None,
         };
-        let mut add = |name: String, shape: WallShape| {
+        let density = materials[material as usize].density_kg_m3;
+        let mut add = |name: String, shape: WallShape| -> Result<()> {
+            let dynamics = match w.dynamics {
+                Some(_) => Some(Box::new(super::bodies::dynamics(
+                    cx, &base, w, &shape, density,
+                )?)),
+                None => None,
+            };
             out.push(Wall {
                 removed_at_s,
                 motion,
                 name,
                 material,
                 shape,
+                dynamics,
             });
             from.push(i);
+            Ok(())
         };
         if let Some(p) = &w.plane {
             let normal = cx.direction(&format!("{base}.plane.normal"), p.normal)?;
@@ -90,18 +99,18 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
                     point: Vec3::from_array(p.point_m),
                     normal,
                 },
-            );
+            )?;
         } else if let Some(b) = &w.cuboid {
             for (name, shape) in box_planes(cx, &format!("{base}.box"), b)? {
-                add(format!("{}.{name}", w.name), shape);
+                add(format!("{}.{name}", w.name), shape)?;
             }
         } else if let Some(c) = &w.cylinder {
             add(
                 w.name.clone(),
                 cylinder(cx, &format!("{base}.cylinder"), c)?,
-            );
+            )?;
         } else if let Some(m) = &w.mesh {
-            add(w.name.clone(), mesh(cx, &format!("{base}.mesh"), m)?);
+            add(w.name.clone(), mesh(cx, &format!("{base}.mesh"), m)?)?;
         }
     }
     let names: Vec<&str> = out.iter().map(|w| w.name.as_str()).collect();
@@ -327,7 +336,11 @@ fn mesh(cx: &Ctx, field: &str, m: &MeshWallSpec) -> Result<WallShape> {
                     "`mixdem mesh` lists the kinds, their parts and parameters",
                 )
             })?;
-            (data, format!("generated {} {}", g.kind, g.part))
+            let part = match g.part.as_str() {
+                "" => crate::geometry::mixers::kind(&g.kind).map_or("", |k| k.parts[0]),
+                named => named,
+            };
+            (data, format!("generated {} {part}", g.kind))
         }
     };
     let placement = Placement {

@@ -38,7 +38,7 @@ pub use walls::{EngineWall, WallGeom, WallSlot, engine_walls};
 
 use std::sync::Arc;
 
-use crate::backend::Backend;
+use crate::backend::{Backend, BodyKinematics};
 use crate::contact::ContactState;
 use crate::dynamics::ledger::{Ledger, LossSum};
 use crate::dynamics::{GrainState, Interactions, VelocityVerlet};
@@ -232,6 +232,12 @@ impl<S: Search> Backend for Engine<S> {
         self.rebuild_on_pool(&work, s.time);
     }
 
+    fn drive_wall(&mut self, wall: usize, k: BodyKinematics) {
+        if let Some(d) = self.walls.get_mut(wall).and_then(|w| w.driven.as_mut()) {
+            d.place(k.pose, k.com, k.velocity, k.spin);
+        }
+    }
+
     fn advance(
         &mut self,
         s: &mut GrainState,
@@ -313,6 +319,9 @@ impl<S: Search> Engine<S> {
         let skin = self.list.skin;
         self.near
             .rebuild(&self.walls, &poses, &self.search, s, skin, time);
+        for d in self.walls.iter_mut().filter_map(|w| w.driven.as_mut()) {
+            d.ref_travel = d.travel();
+        }
     }
 
     /// [`Self::rebuild`] on the engine's threads (the kernel's search is parallel).

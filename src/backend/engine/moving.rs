@@ -67,6 +67,79 @@ impl Moving {
     }
 }
 
+/// A body's kinematics as the engine uses them, set before each step by the caller that
+/// moves the body (`run::bodies`): its pose at the positions' time, its velocity and
+/// spin there, and a bound on how far its surface has travelled, for the lists.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Driven {
+    /// The frame the wall's shape is evaluated in.
+    pub pose: Pose,
+    /// Its centre of mass (m).
+    pub com: Vec3,
+    /// The centre of mass's velocity (m/s).
+    pub velocity: Vec3,
+    /// Angular velocity (rad/s).
+    pub spin: Vec3,
+    /// Farthest distance of the wall's shape from its centre of mass (m).
+    reach: f64,
+    /// A bound on the distance any point of the surface has travelled since the start
+    /// (m): the sum over steps of the centre's move plus the turn times `reach`.
+    travel: f64,
+    /// `travel` at the last rebuild of the lists.
+    pub(super) ref_travel: f64,
+}
+
+impl Driven {
+    /// A body at its start: identity pose, centre `com`, the shape's farthest point from
+    /// it at `reach`.
+    pub fn start(com: Vec3, reach: f64, velocity: Vec3, spin: Vec3) -> Self {
+        Driven {
+            pose: Pose::IDENTITY,
+            com,
+            velocity,
+            spin,
+            reach,
+            travel: 0.0,
+            ref_travel: 0.0,
+        }
+    }
+
+    /// Move to `pose` with centre `com`, velocity and spin; the travel bound grows by
+    /// the centre's move plus the turn's angle times the reach.
+    pub fn place(&mut self, pose: Pose, com: Vec3, velocity: Vec3, spin: Vec3) {
+        let turn = (pose.rot * self.pose.rot.inverse()).to_axis_angle().1;
+        let angle = if turn > std::f64::consts::PI {
+            std::f64::consts::TAU - turn
+        } else {
+            turn
+        };
+        self.travel += (com - self.com).length() + angle * self.reach;
+        *self = Driven {
+            pose,
+            com,
+            velocity,
+            spin,
+            ..*self
+        };
+    }
+
+    /// The travel bound since the start (m).
+    pub(super) fn travel(&self) -> f64 {
+        self.travel
+    }
+
+    /// How far the surface may have moved since the last rebuild (m).
+    pub fn moved(&self) -> f64 {
+        self.travel - self.ref_travel
+    }
+
+    /// The body's velocity at world point `p` (m/s).
+    #[inline]
+    pub fn velocity_at(&self, p: Vec3) -> Vec3 {
+        self.velocity + self.spin.cross(p - self.com)
+    }
+}
+
 /// A moving wall's velocity (m/s) at world point `p` at `t`: its motion's, plus a
 /// cylinder's own spin `own_spin` (its surface velocity there, in the wall's frame).
 #[inline]
@@ -94,6 +167,7 @@ mod tests {
                 orifice_opens_at_s: 0.0,
                 angular_velocity_rad_s: 0.0,
             },
+            dynamics: None,
             removed_at_s: None,
             motion: Some(Motion::Rotation {
                 point: Vec3::new(0.0, 0.0, 0.2),

@@ -31,7 +31,7 @@ use super::near::Entries;
 use super::neighbours::Hist;
 use super::order::sort_due;
 use super::team::{self, Member, Parts, Pooled};
-use super::walls::{Scratch, WallPass, poses_at, walls_moved};
+use super::walls::{EngineWall, Scratch, WallPass, poses_at, walls_moved};
 use super::{Engine, Search};
 use crate::dynamics::integrator::PARALLEL_MIN_GRAINS;
 use crate::dynamics::ledger::LossSum;
@@ -207,7 +207,7 @@ impl<S: Search> Engine<S> {
                 (step0 + k + 1) as f64 * integ.dt
             }
         };
-        let any_moving = walls.iter().any(|w| w.moving.is_some());
+        let any_moving = walls.iter().any(EngineWall::moves);
         let ListParts {
             entries,
             hist,

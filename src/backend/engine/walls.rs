@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use super::chunked::Eval;
-use super::moving::{Moving, wall_velocity};
+use super::moving::{Driven, Moving, wall_velocity};
 use super::near::Entries;
 use crate::contact::ContactState;
 use crate::dynamics::interact::WALL;
@@ -23,8 +23,10 @@ use crate::model::{Model, Pose, WallShape};
 pub struct EngineWall {
     /// Its shape, in its own frame.
     pub geom: WallGeom,
-    /// Its motion, if it moves.
+    /// Its motion, if it moves as prescribed.
     pub moving: Option<Moving>,
+    /// Its kinematics, if it is a body (moved by the grains).
+    pub driven: Option<Driven>,
     /// Its removal time (s): from then on it has no contacts (infinite: it stays).
     pub until: f64,
     /// The fixed point its torque is taken about (m): a rotation's point, a cylinder's
@@ -45,6 +47,34 @@ impl EngineWall {
             .moving
             .as_ref()
             .map_or(Vec3::ZERO, |m| m.motion.angular_velocity(t))
+            + self.driven.as_ref().map_or(Vec3::ZERO, |d| d.spin)
+    }
+
+    /// Whether the wall moves (as prescribed, or as a body).
+    #[inline]
+    pub fn moves(&self) -> bool {
+        self.moving.is_some() || self.driven.is_some()
+    }
+
+    /// The pose of a moving wall at `t` (the identity for a fixed one).
+    #[inline]
+    pub fn pose(&self, t: f64) -> Pose {
+        match (&self.moving, &self.driven) {
+            (Some(m), _) => m.pose(t),
+            (None, Some(d)) => d.pose,
+            (None, None) => Pose::IDENTITY,
+        }
+    }
+
+    /// A moving wall's velocity (m/s) at world point `p` at `t`, at pose `pose`, with a
+    /// cylinder's own surface velocity `own_spin` there (in the wall's frame).
+    #[inline]
+    fn velocity_at(&self, pose: &Pose, t: f64, p: Vec3, own_spin: Vec3) -> Vec3 {
+        match (&self.moving, &self.driven) {
+            (Some(m), _) => wall_velocity(m, pose, t, p, own_spin),
+            (None, Some(d)) => pose.dir_to_world(own_spin) + d.velocity_at(p),
+            (None, None) => own_spin,
+        }
     }
 }
 
@@ -88,6 +118,18 @@ pub fn engine_walls(model: &Model) -> Vec<EngineWall> {
                 },
             },
             moving: Moving::of(w),
+            driven: w.dynamics.as_ref().map(|d| {
+                let com = d.mass.com_m;
+                let reach = match &w.shape {
+                    WallShape::Mesh { mesh, .. } => mesh
+                        .vertices
+                        .iter()
+                        .map(|v| (*v - com).length())
+                        .fold(0.0, f64::max),
+                    _ => f64::INFINITY,
+                };
+                Driven::start(com, reach, d.velocity, d.spin)
+            }),
             until: w.removed_at_s.unwrap_or(f64::INFINITY),
             reference: w.reference_point(),
         })
@@ -98,12 +140,8 @@ pub fn engine_walls(model: &Model) -> Vec<EngineWall> {
 /// when no wall moves.
 pub fn poses_at(walls: &[EngineWall], t: f64, out: &mut Vec<Pose>) {
     out.clear();
-    if walls.iter().any(|w| w.moving.is_some()) {
-        out.extend(
-            walls
-                .iter()
-                .map(|w| w.moving.as_ref().map_or(Pose::IDENTITY, |m| m.pose(t))),
-        );
+    if walls.iter().any(EngineWall::moves) {
+        out.extend(walls.iter().map(|w| w.pose(t)));
     }
 }
 
@@ -113,6 +151,7 @@ pub fn walls_moved(walls: &[EngineWall], t0: f64, t1: f64, skin: f64) -> bool {
         w.moving
             .as_ref()
             .is_some_and(|m| m.moved(t0, t1) >= 0.5 * skin)
+            || w.driven.as_ref().is_some_and(|d| d.moved() >= 0.5 * skin)
     })
 }
 
@@ -218,16 +257,16 @@ impl WallPass<'_> {
                 load,
                 frame: &frame,
             };
-            let moving = wall.moving.as_ref();
-            let x = if moving.is_some() { pose.to_own(c) } else { c };
-            let world = |pc: &AnalyticContact, own_spin: Vec3| match moving {
-                None => (*pc, own_spin),
-                Some(m) => {
-                    let normal = pose.dir_to_world(pc.normal);
-                    let p = c + (r - pc.overlap) * normal;
-                    let v = wall_velocity(m, &pose, self.time, p, own_spin);
-                    (AnalyticContact { normal, ..*pc }, v)
+            let moves = wall.moves();
+            let x = if moves { pose.to_own(c) } else { c };
+            let world = |pc: &AnalyticContact, own_spin: Vec3| {
+                if !moves {
+                    return (*pc, own_spin);
                 }
+                let normal = pose.dir_to_world(pc.normal);
+                let p = c + (r - pc.overlap) * normal;
+                let v = wall.velocity_at(&pose, self.time, p, own_spin);
+                (AnalyticContact { normal, ..*pc }, v)
             };
             match &wall.geom {
                 WallGeom::Plane { point, normal } => {

@@ -149,8 +149,8 @@ impl RapierSearch {
                     .active_collision_types(ActiveCollisionTypes::all())
                     .build();
                     owners.push(Owner::Wall(w as u32));
-                    if wall.motion.is_some() {
-                        // a moving mesh rides a kinematic body, placed at its pose before
+                    if wall.moves() {
+                        // a moving mesh (or a body's) rides a kinematic body, placed at its pose before
                         // each rebuild (`place_walls`); its triangles stay in its own frame
                         let h = bodies.insert(RigidBodyBuilder::kinematic_position_based());
                         body = Some(h);

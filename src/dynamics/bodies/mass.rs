@@ -9,18 +9,7 @@ use std::collections::HashMap;
 use rapier3d_f64::parry::mass_properties::MassProperties;
 
 use crate::geometry::mesh::TriMeshData;
-use crate::math::Vec3;
-
-/// Mass properties (SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyMass {
-    /// Mass (kg).
-    pub mass_kg: f64,
-    /// Centre of mass (m), in the mesh's frame.
-    pub com_m: Vec3,
-    /// Inertia tensor about the centre of mass (kg m²), rows.
-    pub inertia_kg_m2: [[f64; 3]; 3],
-}
+use crate::model::BodyMass;
 
 /// Why a mesh gives no body.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -92,6 +81,7 @@ pub fn mesh_mass(mesh: &TriMeshData, density_kg_m3: f64) -> Result<BodyMass, Mas
 mod tests {
     use super::*;
     use crate::geometry::generate::cuboid;
+    use crate::math::Vec3;
 
     /// A closed prism of `n` sides about z: radius r (to the corners), height h.
     fn prism(r: f64, h: f64, n: u32) -> TriMeshData {

@@ -12,6 +12,7 @@ mod contacts;
 mod mass;
 mod world;
 
+pub use crate::model::{BodyMass, JointSpec, Motor};
 pub use contacts::{PairCoefficients, SLIDING_M_S};
-pub use mass::{BodyMass, MassError, mesh_mass};
-pub use world::{BodyId, BodyShape, BodyWorld, JointSpec, Motor};
+pub use mass::{MassError, mesh_mass};
+pub use world::{BodyId, BodyShape, BodyWorld};

@@ -15,62 +15,13 @@ use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::prelude::*;
 
 use super::contacts::{MaterialHook, PairCoefficients};
-use super::mass::BodyMass;
 use crate::geometry::mesh::TriMeshData;
 use crate::math::{Quat, Vec3};
+use crate::model::{BodyMass, JointSpec, Motor};
 
 /// A body of a [`BodyWorld`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BodyId(pub usize);
-
-/// A joint's drive: a target speed with a bound on its torque (force), or a prescribed
-/// torque (force).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Motor {
-    /// Hold `target` (rad/s, or m/s on a prismatic joint) with at most `max` (N m, or N).
-    Speed {
-        /// Target speed.
-        target: f64,
-        /// Largest torque (force) the motor gives.
-        max: f64,
-    },
-    /// A constant torque (N m) or force (N) along the joint's axis.
-    Torque(f64),
-}
-
-/// How a body is held.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum JointSpec {
-    /// Free in all six directions.
-    Free,
-    /// A hinge to the world about `axis` through `point_m`; `spring`: (k in N m/rad,
-    /// c in N m s/rad, rest angle in rad).
-    Revolute {
-        /// A point of the axis (m, world).
-        point_m: Vec3,
-        /// The axis (world, any length).
-        axis: Vec3,
-        /// Angle limits (rad).
-        limits: Option<[f64; 2]>,
-        /// Torsion spring-damper.
-        spring: Option<(f64, f64, f64)>,
-        /// Motor.
-        motor: Option<Motor>,
-    },
-    /// A slider to the world along `axis`; `spring`: (k in N/m, c in N s/m, rest in m).
-    Prismatic {
-        /// The axis (world, any length).
-        axis: Vec3,
-        /// Travel limits (m).
-        limits: Option<[f64; 2]>,
-        /// Spring-damper.
-        spring: Option<(f64, f64, f64)>,
-        /// Motor.
-        motor: Option<Motor>,
-    },
-    /// Welded to the world where it starts.
-    Fixed,
-}
 
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Body {
@@ -111,6 +62,14 @@ pub enum BodyShape {
     Hull(TriMeshData),
     /// A triangle mesh (m) as is (a wall fixed to the world).
     Mesh(TriMeshData),
+    /// The half-space behind a plane through `point` (m) with unit `normal` out of it
+    /// (a plane wall, fixed to the world).
+    HalfSpace {
+        /// A point of the plane.
+        point: Vec3,
+        /// Unit normal, towards the side bodies live on.
+        normal: Vec3,
+    },
 }
 
 /// Bodies and their joints.
@@ -127,11 +86,22 @@ pub struct BodyWorld {
 const SPEED_FACTOR: f64 = 1e4;
 
 impl BodyWorld {
-    /// An empty world with `gravity` (m/s²), stepped by `dt_s`.
+    /// An empty world with `gravity` (m/s²), stepped by `dt_s` in Rapier's default
+    /// substeps (four).
     pub fn new(gravity: Vec3, dt_s: f64) -> Self {
+        Self::with_substeps(gravity, dt_s, 4)
+    }
+
+    /// [`Self::new`] with `substeps` solver substeps per step. One substep is the
+    /// symplectic Euler step v += dt a, x += dt v: with the load of the positions' time,
+    /// the leapfrog of the grains' velocity Verlet, so a free body exchanges momentum
+    /// and angular momentum with the grains exactly; joints and rigid contacts are held
+    /// better with more.
+    pub fn with_substeps(gravity: Vec3, dt_s: f64, substeps: usize) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = gravity;
         world.integration_parameters.dt = dt_s;
+        world.integration_parameters.num_solver_iterations = substeps.max(1);
         let ground = world.insert_body(RigidBodyBuilder::fixed());
         BodyWorld {
             world,
@@ -166,6 +136,9 @@ impl BodyWorld {
             BodyShape::Cuboid(h) => ColliderBuilder::cuboid(h.x, h.y, h.z),
             BodyShape::Hull(m) => ColliderBuilder::convex_hull(&points(m))?,
             BodyShape::Mesh(m) => ColliderBuilder::trimesh(points(m), m.triangles.clone()).ok()?,
+            BodyShape::HalfSpace { point, normal } => {
+                ColliderBuilder::new(SharedShape::halfspace(normal.normalize())).translation(*point)
+            }
         }
         .density(0.0)
         .user_data(u128::from(material))
@@ -218,6 +191,7 @@ impl BodyWorld {
             JointSpec::Fixed => {
                 let j = FixedJointBuilder::new()
                     .local_frame1(Pose::from_parts(m.com_m, rotation))
+                    .contacts_enabled(false)
                     .build();
                 let h = self.world.insert_impulse_joint(self.ground, handle, j);
                 (Some((h, None)), None)
@@ -232,6 +206,7 @@ impl BodyWorld {
                 let mut j = RevoluteJointBuilder::new(dir(axis))
                     .local_anchor1(point_m)
                     .local_anchor2(local(point_m))
+                    .contacts_enabled(false)
                     .build();
                 // the body's axis is the world's at the start
                 j.data.set_local_axis2(rotation.inverse() * dir(axis));
@@ -255,6 +230,7 @@ impl BodyWorld {
                 let mut j = PrismaticJointBuilder::new(dir(axis))
                     .local_anchor1(m.com_m)
                     .local_anchor2(Vec3::ZERO)
+                    .contacts_enabled(false)
                     .build();
                 j.data.set_local_axis2(rotation.inverse() * dir(axis));
                 if let Some(l) = limits {
@@ -355,6 +331,22 @@ impl BodyWorld {
     pub fn velocity(&self, id: BodyId) -> (Vec3, Vec3) {
         let rb = &self.world.bodies[self.bodies[id.0].handle];
         (rb.linvel(), rb.angvel())
+    }
+
+    /// The driven axis of a body's joint in the world, and whether it turns (revolute)
+    /// rather than slides; None for a free or fixed body.
+    pub fn joint_axis(&self, id: BodyId) -> Option<(Vec3, bool)> {
+        match self.bodies[id.0].joint {
+            Some((_, Some((axis, dir)))) => Some((dir, axis == JointAxis::AngX)),
+            _ => None,
+        }
+    }
+
+    /// Set a body's velocity (m/s) and spin (rad/s).
+    pub fn set_velocity(&mut self, id: BodyId, velocity: Vec3, spin: Vec3) {
+        let rb = &mut self.world.bodies[self.bodies[id.0].handle];
+        rb.set_linvel(velocity, true);
+        rb.set_angvel(spin, true);
     }
 
     /// The torque (N m) or force (N) the joint's motor gave the body over the last step,

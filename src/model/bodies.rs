@@ -78,4 +78,7 @@ pub struct Dynamics {
     pub gravity: bool,
     /// How it is held.
     pub joint: JointSpec,
+    /// When the joint's motor starts (s): before, a speed motor holds the joint at rest
+    /// and a prescribed load is off.
+    pub motor_start_s: f64,
 }

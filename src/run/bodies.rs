@@ -42,6 +42,8 @@ struct Link {
     gravity: bool,
     /// Free (six degrees of freedom): its velocity at t_n is taken half a step on.
     free: bool,
+    /// When its motor starts (s).
+    motor_start_s: f64,
 }
 
 /// What a body is doing at the last step's end.
@@ -153,7 +155,11 @@ impl Bodies {
                         inertia: d.mass.inertia_kg_m2,
                         gravity: d.gravity,
                         free,
+                        motor_start_s: d.motor_start_s,
                     });
+                    if d.motor_start_s > 0.0 {
+                        world.set_motor_on(id, false);
+                    }
                 }
                 // fixed walls stop bodies; moving ones are not in the body world
                 (WallShape::Mesh { mesh, .. }, None) if w.motion.is_none() => {
@@ -220,7 +226,13 @@ impl Bodies {
 
     /// 1. and 2. of the module doc: step the bodies over the next step and place their
     /// walls at its end.
-    pub fn before_step(&mut self, backend: &mut dyn Backend) {
+    pub fn before_step(&mut self, backend: &mut dyn Backend, time: f64) {
+        for l in &self.links {
+            // the step from `time` on is the first with the motor on
+            if l.motor_start_s > 0.0 && time <= l.motor_start_s && l.motor_start_s < time + self.dt {
+                self.world.set_motor_on(BodyId(l.id), true);
+            }
+        }
         let loads: Vec<(Vec3, Vec3)> = self.now.iter().map(|b| (b.force, b.torque)).collect();
         self.world.step(&loads);
         let dt = self.dt;

@@ -30,7 +30,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 6;
+const FORMAT: u32 = 7;
 /// Magic, format, payload length, CRC-32.
 const HEADER: usize = 8 + 4 + 8 + 4;
 
@@ -90,6 +90,8 @@ pub struct Checkpoint {
     pub energy: EnergyWatch,
     /// Where the measures stood.
     pub observers: ObserverState,
+    /// The bodies and their joints (`run::bodies`), where the scene has any.
+    pub bodies: Option<Vec<u8>>,
 }
 
 /// Why a checkpoint could not be read or used.

@@ -310,6 +310,7 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             stats: sim.stats(),
             histories: sim.backend.histories(),
             energy: watch,
+            bodies: sim.bodies.as_ref().map(|b| b.save()),
         };
         (dir.join(name), ck.to_bytes())
     };
@@ -442,6 +443,19 @@ fn restore(
             ck.state.len(),
             model.grains.len()
         )));
+    }
+    match (sim.bodies.as_mut(), &ck.bodies) {
+        (Some(b), Some(bytes)) => b
+            .restore(bytes, sim.backend.as_mut())
+            .map_err(|e| mismatch(e.to_string()))?,
+        (None, None) => {}
+        (b, _) => {
+            return Err(mismatch(format!(
+                "{} bodies where the scenario has {}",
+                if b.is_some() { "it has no" } else { "it has" },
+                if b.is_some() { "some" } else { "none" }
+            )));
+        }
     }
     sim.state = ck.state;
     sim.interactions.stats = ck.stats;

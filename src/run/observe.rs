@@ -31,13 +31,13 @@ use crate::output::vtk::{Points, particles_vtp, pvd, triangles_vtp};
 use crate::output::{BackgroundWriter, OutputError, Table, clump_id};
 
 /// The tables, in the order of [`ObserverState::bytes`].
-pub(crate) const TABLES: [&str; 5] = ["walls", "energy", "mixing", "dispersion", "drum"];
+pub(crate) const TABLES: [&str; 6] = ["walls", "energy", "mixing", "dispersion", "drum", "bodies"];
 
 /// Where the measures stood at a checkpoint.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ObserverState {
     /// Bytes of each table of [`TABLES`].
-    pub bytes: [u64; 5],
+    pub bytes: [u64; 6],
     /// Time of the last output (s), None before the first.
     pub last_t: Option<f64>,
     /// The ledger at the last output.
@@ -57,6 +57,9 @@ pub struct ObserverState {
     /// Bytes of the Markov model's track file (`observe_markov`).
     #[serde(default)]
     pub markov_bytes: u64,
+    /// The joints' work at the last output (J).
+    #[serde(default)]
+    pub joint_work_j: f64,
 }
 
 /// The observers of one run.
@@ -83,7 +86,8 @@ fn header(k: usize, model: &Model) -> String {
             }
             h
         }
-        _ => "t_s,froude,angle_deg,com_offset_m".into(),
+        4 => "t_s,froude,angle_deg,com_offset_m".into(),
+        _ => "t_s,body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm,motor_Nm,motor_power_W,joint_work_J".into(),
     }
 }
 
@@ -108,6 +112,7 @@ impl<'m> Observers<'m> {
             model.measures.mixing.is_some(),
             true,
             horizontal,
+            model.walls.iter().any(|w| w.dynamics.is_some()),
         ];
         for (k, name) in TABLES.iter().enumerate() {
             let path = dir.join(format!("{name}.csv"));
@@ -167,7 +172,8 @@ impl<'m> Observers<'m> {
         let s = &sim.state;
         let t = s.time;
         let ledger = sim.backend.ledger();
-        let energy = s.ke_trans() + s.ke_rot() + s.pe_grav(self.model.gravity);
+        let (body_ke, body_pe, _) = sim.bodies.as_ref().map_or((0.0, 0.0, 0.0), |b| b.energy());
+        let energy = s.ke_trans() + s.ke_rot() + s.pe_grav(self.model.gravity) + body_ke + body_pe;
         if self.state.last_t.is_none() {
             self.state.e0_j = energy;
         }
@@ -178,6 +184,7 @@ impl<'m> Observers<'m> {
         if t + 0.5 * dt >= self.ref_time {
             self.mixing_rows(t, sim)?;
         }
+        self.bodies_rows(t, sim)?;
         self.pictures(t, dt, sim, writer)?;
         self.state.last_t = Some(t);
         self.state.last = ledger;
@@ -234,17 +241,30 @@ impl<'m> Observers<'m> {
         energy: f64,
     ) -> Result<(), OutputError> {
         let s = &sim.state;
-        let work = |l: &Ledger| l.walls.iter().map(WallLoad::work).sum::<f64>();
+        // the work put in from outside: the prescribed walls' and the joints' (a body's
+        // work on the grains is between two parts of the system)
+        let model = self.model;
+        let joints = sim.bodies.as_ref().map_or(0.0, |b| b.energy().2);
+        let work = |l: &Ledger| {
+            l.walls
+                .iter()
+                .zip(&model.walls)
+                .filter(|(_, w)| w.dynamics.is_none())
+                .map(|(l, _)| l.work())
+                .sum::<f64>()
+        };
         let loss = |l: &LossSum| l.joules();
-        let (w1, w0) = (work(ledger), work(&self.state.last));
+        let (w1, w0) = (work(ledger) + joints, work(&self.state.last) + self.state.joint_work_j);
+        self.state.joint_work_j = joints;
         let (l1, l0) = (loss(&ledger.loss), loss(&self.state.last.loss));
         let parts: Vec<f64> = (0..4).map(|k| (l1[k] - l0[k]) / dt).collect();
         let dissipated: f64 = l1.iter().sum();
         let balance = energy - self.state.e0_j - w1 + dissipated;
+        let (body_ke, body_pe, _) = sim.bodies.as_ref().map_or((0.0, 0.0, 0.0), |b| b.energy());
         let head = format!(
             "{t:e},{:e},{:e},{:e}",
-            s.ke_trans() + s.ke_rot(),
-            s.pe_grav(self.model.gravity),
+            s.ke_trans() + s.ke_rot() + body_ke,
+            s.pe_grav(self.model.gravity) + body_pe,
             (w1 - w0) / dt
         );
         // without the grain–grain losses (no wall moves: `run::Needs::losses`) the
@@ -262,6 +282,37 @@ impl<'m> Observers<'m> {
             p[3]
         );
         self.table(1, &row)
+    }
+
+    fn bodies_rows(&mut self, t: f64, sim: &Simulation) -> Result<(), OutputError> {
+        let Some(bodies) = sim.bodies.as_ref() else {
+            return Ok(());
+        };
+        let e = |v: Vec3| format!("{:e},{:e},{:e}", v.x, v.y, v.z);
+        let mut lines = Vec::new();
+        for (w, b) in bodies.bodies() {
+            let q = b.rotation;
+            lines.push(format!(
+                "{t:e},{},{},{:e},{:e},{:e},{:e},{},{},{},{},{:e},{:e},{:e}",
+                crate::output::table::field(&self.model.walls[w].name),
+                e(b.com),
+                q.w,
+                q.x,
+                q.y,
+                q.z,
+                e(b.velocity),
+                e(b.spin),
+                e(b.force),
+                e(b.torque),
+                b.motor,
+                b.motor_power,
+                b.joint_work
+            ));
+        }
+        for l in lines {
+            self.table(5, &l)?;
+        }
+        Ok(())
     }
 
     fn mixing_rows(&mut self, t: f64, sim: &Simulation) -> Result<(), OutputError> {
@@ -393,7 +444,7 @@ impl<'m> Observers<'m> {
                 });
                 let vtk = self.dir.join("vtk");
                 writer.write(vtk.join(format!("particles_{k:06}.vtp")), doc.into_bytes())?;
-                let (verts, tris, wall) = wall_triangles(self.model, t);
+                let (verts, tris, wall) = wall_triangles(self.model, t, &body_poses(sim));
                 if !tris.is_empty() {
                     let doc = triangles_vtp(&verts, &tris, &wall);
                     writer.write(vtk.join(format!("walls_{k:06}.vtp")), doc.into_bytes())?;
@@ -445,7 +496,7 @@ impl<'m> Observers<'m> {
         let centres: Vec<Vec3> = ids.iter().map(|&i| s.x[i]).collect();
         let radii: Vec<f64> = ids.iter().map(|&i| s.radius[i]).collect();
         let colours: Vec<[u8; 3]> = ids.iter().map(|&i| colour_of(i)).collect();
-        let (verts, tris, _) = wall_triangles(self.model, t);
+        let (verts, tris, _) = wall_triangles(self.model, t, &body_poses(sim));
         let edges = crate::output::render::feature_edges(&verts, &tris, snaps.view);
         let scene = Scene {
             centres: &centres,
@@ -513,15 +564,28 @@ fn below_median(x: &[Vec3], present: &[bool], a: usize) -> Vec<bool> {
     x.iter().map(|p| p.to_array()[a] < median).collect()
 }
 
+/// The pose of each body's wall now.
+fn body_poses(sim: &Simulation) -> Vec<(usize, crate::model::Pose)> {
+    sim.bodies.as_ref().map_or_else(Vec::new, |b| b.poses())
+}
+
 /// Every mesh and cylinder wall's triangles in the world at `t` (cylinders tessellated
-/// for display), with the wall index of each triangle.
-pub fn wall_triangles(model: &Model, t: f64) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+/// for display), with the wall index of each triangle; a body's wall at its pose in
+/// `bodies` (wall index, pose).
+pub fn wall_triangles(
+    model: &Model,
+    t: f64,
+    bodies: &[(usize, crate::model::Pose)],
+) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
     let (mut verts, mut tris, mut wall) = (Vec::new(), Vec::new(), Vec::new());
     for (k, w) in model.walls.iter().enumerate() {
         if w.removed_at_s.is_some_and(|r| t >= r) {
             continue;
         }
-        let pose = w.motion.map_or(crate::model::Pose::IDENTITY, |m| m.pose(t));
+        let pose = match bodies.iter().find(|(b, _)| *b == k) {
+            Some((_, p)) => *p,
+            None => w.motion.map_or(crate::model::Pose::IDENTITY, |m| m.pose(t)),
+        };
         let own: Vec<Vec3>;
         let faces: &[[u32; 3]];
         let shell;

@@ -71,7 +71,7 @@ impl Simulation {
     /// Advance one time step (on the backend's threads), the bodies with it.
     pub fn step(&mut self) {
         if let Some(b) = self.bodies.as_mut() {
-            b.before_step(self.backend.as_mut());
+            b.before_step(self.backend.as_mut(), self.state.time);
         }
         self.step_grains();
         if let Some(b) = self.bodies.as_mut() {

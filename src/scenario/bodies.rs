@@ -89,6 +89,7 @@ pub(crate) fn dynamics(
         spin: finite("angular_velocity_rad_s", d.angular_velocity_rad_s)?,
         gravity: d.gravity,
         joint,
+        motor_start_s: motor_start(cx, &field, d)?,
     })
 }
 
@@ -344,5 +345,26 @@ fn motor(cx: &Ctx, field: &str, m: Option<&MotorSpec>, angular: bool) -> Result<
             "is not a target speed with a bound, nor a prescribed load",
             fix,
         )),
+    }
+}
+
+/// The motor's start time (0 without a motor).
+fn motor_start(cx: &Ctx, field: &str, d: &DynamicsSpec) -> Result<f64> {
+    let j = d.joint.as_ref();
+    let (m, f) = match (
+        j.and_then(|j| j.revolute.as_ref()),
+        j.and_then(|j| j.prismatic.as_ref()),
+    ) {
+        (Some(r), _) => (r.motor.as_ref(), "revolute"),
+        (None, Some(p)) => (p.motor.as_ref(), "prismatic"),
+        _ => (None, ""),
+    };
+    match m {
+        Some(m) => cx.non_negative(
+            &format!("{field}.joint.{f}.motor.start_s"),
+            m.start_s,
+            "the motor's start time",
+        ),
+        None => Ok(0.0),
     }
 }

@@ -161,4 +161,8 @@ pub struct MotorSpec {
     /// A prescribed force along the axis (N, signed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force_n: Option<f64>,
+    /// Until this time (s, ≥ 0) a speed motor holds the joint at rest (target 0, the same
+    /// bound), a prescribed load is off: the bed settles round a still impeller. Default 0.
+    #[serde(default)]
+    pub start_s: f64,
 }

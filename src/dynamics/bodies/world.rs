@@ -30,6 +30,10 @@ struct Body {
     /// which drives nothing).
     joint: Option<(ImpulseJointHandle, Option<(JointAxis, Vec3)>)>,
     prescribed: Option<f64>,
+    /// A speed motor's target (rad/s or m/s).
+    target: Option<f64>,
+    /// Whether the motor is on ([`BodyWorld::set_motor_on`]).
+    on: bool,
 }
 
 /// What a checkpoint keeps of a world: all of Rapier's state (bodies, colliders, joints
@@ -186,6 +190,17 @@ impl BodyWorld {
                 j.set_motor_max_force(axis, max);
             }
         };
+        let target = match joint {
+            JointSpec::Revolute {
+                motor: Some(Motor::Speed { target, .. }),
+                ..
+            }
+            | JointSpec::Prismatic {
+                motor: Some(Motor::Speed { target, .. }),
+                ..
+            } => Some(target),
+            _ => None,
+        };
         let (joint, prescribed) = match joint {
             JointSpec::Free => (None, None),
             JointSpec::Fixed => {
@@ -249,6 +264,8 @@ impl BodyWorld {
             handle,
             joint,
             prescribed,
+            target,
+            on: true,
         });
         BodyId(self.bodies.len() - 1)
     }
@@ -258,7 +275,7 @@ impl BodyWorld {
     pub fn step(&mut self, loads: &[(Vec3, Vec3)]) {
         for (k, b) in self.bodies.iter().enumerate() {
             let (mut f, mut t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
-            if let (Some(p), Some((_, Some((axis, dir))))) = (b.prescribed, b.joint) {
+            if let (Some(p), Some((_, Some((axis, dir)))), true) = (b.prescribed, b.joint, b.on) {
                 match axis {
                     JointAxis::AngX => t += p * dir,
                     _ => f += p * dir,
@@ -342,6 +359,21 @@ impl BodyWorld {
         }
     }
 
+    /// Switch a body's joint motor on (its target speed, or its prescribed load) or off
+    /// (a speed motor then holds the joint at rest with the same bound; a prescribed load
+    /// gives none).
+    pub fn set_motor_on(&mut self, id: BodyId, on: bool) {
+        let b = &mut self.bodies[id.0];
+        let Some((h, Some((axis, _)))) = b.joint else {
+            return;
+        };
+        b.on = on;
+        if let (Some(j), Some(target)) = (self.world.impulse_joints.get_mut(h, true), b.target) {
+            j.data
+                .set_motor_velocity(axis, if on { target } else { 0.0 }, SPEED_FACTOR);
+        }
+    }
+
     /// Set a body's velocity (m/s) and spin (rad/s).
     pub fn set_velocity(&mut self, id: BodyId, velocity: Vec3, spin: Vec3) {
         let rb = &mut self.world.bodies[self.bodies[id.0].handle];
@@ -355,7 +387,7 @@ impl BodyWorld {
     pub fn motor_torque(&self, id: BodyId) -> Option<f64> {
         let b = &self.bodies[id.0];
         if let Some(p) = b.prescribed {
-            return Some(p);
+            return Some(if b.on { p } else { 0.0 });
         }
         let (h, Some((axis, _))) = b.joint? else {
             return None;

@@ -108,13 +108,21 @@ fn columns(path: &Path, names: &[&str], only: Option<(&str, &str)>) -> Vec<Vec<f
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let at = |n: &str| head.iter().position(|h| *h == n).unwrap_or_else(|| panic!("no {n}"));
+    let at = |n: &str| {
+        head.iter()
+            .position(|h| *h == n)
+            .unwrap_or_else(|| panic!("no {n}"))
+    };
     let idx: Vec<usize> = names.iter().map(|n| at(n)).collect();
     let filter = only.map(|(c, v)| (at(c), v));
     lines
         .map(|l| l.split(',').collect::<Vec<_>>())
         .filter(|f| filter.is_none_or(|(c, v)| f[c] == v))
-        .map(|f| idx.iter().map(|&k| f[k].parse().unwrap_or(f64::NAN)).collect())
+        .map(|f| {
+            idx.iter()
+                .map(|&k| f[k].parse().unwrap_or(f64::NAN))
+                .collect()
+        })
         .collect()
 }
 
@@ -136,7 +144,11 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
         .args(["--checkpoint-every", "0.3", "--threads", "2"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let e = columns(
         &dir.join("energy.csv"),
         &["t_s", "ke_J", "pe_grav_J", "wall_work_J", "dissipated_J"],
@@ -156,7 +168,12 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
             .clone()
     };
     let (e0, e1) = (row(&e, t0), row(&e, t1));
-    assert!((e1[0] - e0[0] - 0.5).abs() < 0.011, "window {} to {}", e0[0], e1[0]);
+    assert!(
+        (e1[0] - e0[0] - 0.5).abs() < 0.011,
+        "window {} to {}",
+        e0[0],
+        e1[0]
+    );
     let work = e1[3] - e0[3];
     let lost = (e1[4] - e0[4]) + (e1[1] + e1[2] - e0[1] - e0[2]);
     assert!(work > 0.05, "the motor did {work} J");
@@ -171,7 +188,11 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
     let window: Vec<&Vec<f64>> = b.iter().filter(|r| r[0] >= t0 && r[0] <= t1).collect();
     let mean = |k: usize| window.iter().map(|r| r[k]).sum::<f64>() / window.len() as f64;
     let target = 120.0 * std::f64::consts::TAU / 60.0;
-    assert!((mean(1) / target - 1.0).abs() < 0.01, "speed {} rad/s", mean(1));
+    assert!(
+        (mean(1) / target - 1.0).abs() < 0.01,
+        "speed {} rad/s",
+        mean(1)
+    );
     assert!(
         (mean(2) + mean(3)).abs() < 0.05 * mean(2),
         "motor {} N m, grains {} N m",
@@ -189,7 +210,11 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
     }
     assert!(again.join("checkpoint.bin").is_file());
     let out = mixdem().arg("resume").arg(&again).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for table in ["bodies.csv", "energy.csv", "walls.csv", "summary.csv"] {
         let (a, b) = (
             std::fs::read(dir.join(table)).unwrap(),
@@ -231,7 +256,11 @@ fn scenes_without_bodies_run_bit_identically_to_before() {
             .args(["--steps", "16000", "--threads", "2"])
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let mut bytes = Vec::new();
         for t in ["summary", "walls", "energy", "mixing", "dispersion"] {
             bytes.extend(std::fs::read(dir.join(format!("{t}.csv"))).unwrap());

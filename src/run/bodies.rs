@@ -21,7 +21,7 @@ use crate::dynamics::bodies::{BodyId, BodyShape, BodyWorld, PairCoefficients};
 use crate::dynamics::ledger::{Ledger, WallLoad};
 use crate::geometry::mesh::TriMeshData;
 use crate::math::{Quat, Vec3};
-use crate::model::{Dynamics, JointSpec, Model, Pose, WallShape};
+use crate::model::{Dynamics, JointSpec, Model, Motion, Pose, WallShape};
 
 /// One body and the wall it moves.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -75,6 +75,8 @@ pub struct BodyNow {
 pub struct Bodies {
     world: BodyWorld,
     links: Vec<Link>,
+    /// The walls moved as prescribed, on kinematic bodies: id, motion.
+    kinematic: Vec<(usize, Motion)>,
     /// Each body's ledger load at the last step.
     last: Vec<WallLoad>,
     /// Where each body is.
@@ -123,7 +125,15 @@ impl Bodies {
             .collect();
         world.set_pairs(n, table);
         let mut links = Vec::new();
+        let mut kinematic = Vec::new();
         for (k, w) in model.walls.iter().enumerate() {
+            if let (Some(m), Some(shape)) = (w.motion, rigid_shape(&w.shape)) {
+                // a moving wall, in its own frame, placed each step
+                if let Some(id) = world.add_kinematic(&shape, u32::from(w.material)) {
+                    kinematic.push((id, m));
+                }
+                continue;
+            }
             let material = u32::from(w.material);
             match (&w.shape, w.dynamics.as_deref()) {
                 (WallShape::Mesh { mesh, .. }, Some(d)) => {
@@ -161,16 +171,11 @@ impl Bodies {
                         world.set_motor_on(id, false);
                     }
                 }
-                // fixed walls stop bodies; moving ones are not in the body world
-                (WallShape::Mesh { mesh, .. }, None) if w.motion.is_none() => {
-                    let _ = world.add_collider(None, &BodyShape::Mesh((**mesh).clone()), material);
-                }
-                (WallShape::Plane { point, normal }, None) if w.motion.is_none() => {
-                    let half = BodyShape::HalfSpace {
-                        point: *point,
-                        normal: *normal,
-                    };
-                    let _ = world.add_collider(None, &half, material);
+                // fixed walls stop bodies
+                (shape, None) => {
+                    if let Some(s) = rigid_shape(shape) {
+                        let _ = world.add_collider(None, &s, material);
+                    }
                 }
                 _ => {}
             }
@@ -187,6 +192,7 @@ impl Bodies {
             .collect();
         Some(Bodies {
             world,
+            kinematic,
             last: vec![WallLoad::default(); links.len()],
             links,
             now,
@@ -229,9 +235,14 @@ impl Bodies {
     pub fn before_step(&mut self, backend: &mut dyn Backend, time: f64) {
         for l in &self.links {
             // the step from `time` on is the first with the motor on
-            if l.motor_start_s > 0.0 && time <= l.motor_start_s && l.motor_start_s < time + self.dt {
+            if l.motor_start_s > 0.0 && time <= l.motor_start_s && l.motor_start_s < time + self.dt
+            {
                 self.world.set_motor_on(BodyId(l.id), true);
             }
+        }
+        for &(id, m) in &self.kinematic {
+            let p = m.pose(time + self.dt);
+            self.world.place_kinematic(id, p.rot, p.shift);
         }
         let loads: Vec<(Vec3, Vec3)> = self.now.iter().map(|b| (b.force, b.torque)).collect();
         self.world.step(&loads);
@@ -360,6 +371,55 @@ impl Bodies {
             );
         }
         Ok(())
+    }
+}
+
+/// A wall's shape as the rigid solver's collider: a plane's half-space, a mesh as is, a
+/// cylinder's shell (and its bottom, closed, where it has one and no orifice).
+fn rigid_shape(shape: &WallShape) -> Option<BodyShape> {
+    match shape {
+        WallShape::Plane { point, normal } => Some(BodyShape::HalfSpace {
+            point: *point,
+            normal: *normal,
+        }),
+        WallShape::Mesh { mesh, .. } => Some(BodyShape::Mesh((**mesh).clone())),
+        WallShape::Cylinder {
+            base,
+            axis,
+            radius_m,
+            height_m,
+            bottom,
+            orifice_radius_m,
+            ..
+        } => {
+            let shell = crate::geometry::generate::cylinder_shell(*radius_m, *height_m, 48);
+            let rot = Quat::from_rotation_arc(Vec3::Y, *axis);
+            let mut vertices: Vec<Vec3> = shell.vertices.iter().map(|&p| *base + rot * p).collect();
+            let mut triangles = shell.triangles.clone();
+            if *bottom && *orifice_radius_m == 0.0 {
+                // a fan of the bottom ring about the base
+                let c = vertices.len() as u32;
+                vertices.push(*base);
+                let ring: Vec<u32> = (0..vertices.len() as u32 - 1)
+                    .filter(|&k| (vertices[k as usize] - *base).dot(*axis).abs() < 1e-12)
+                    .collect();
+                let e1 = axis.any_orthonormal_vector();
+                let e2 = axis.cross(e1);
+                let mut ring = ring;
+                let angle = |k: &u32| {
+                    let d = vertices[*k as usize] - *base;
+                    d.dot(e2).atan2(d.dot(e1))
+                };
+                ring.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+                for j in 0..ring.len() {
+                    triangles.push([c, ring[j], ring[(j + 1) % ring.len()]]);
+                }
+            }
+            Some(BodyShape::Mesh(TriMeshData {
+                vertices,
+                triangles,
+            }))
+        }
     }
 }
 

@@ -254,7 +254,10 @@ impl<'m> Observers<'m> {
                 .sum::<f64>()
         };
         let loss = |l: &LossSum| l.joules();
-        let (w1, w0) = (work(ledger) + joints, work(&self.state.last) + self.state.joint_work_j);
+        let (w1, w0) = (
+            work(ledger) + joints,
+            work(&self.state.last) + self.state.joint_work_j,
+        );
         self.state.joint_work_j = joints;
         let (l1, l0) = (loss(&ledger.loss), loss(&self.state.last.loss));
         let parts: Vec<f64> = (0..4).map(|k| (l1[k] - l0[k]) / dt).collect();

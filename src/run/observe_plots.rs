@@ -126,5 +126,81 @@ pub fn write(dir: &Path, model: &Model) -> Result<(), PlotError> {
     write_png(
         &figure(&format!("{name}: kinetic energy"), p),
         &png.join("kinetic_energy.png"),
-    )
+    )?;
+    bodies(dir, model)
+}
+
+/// Each body's height against time, and a hinged body's turn and speed about its axis
+/// (`png/bodies.png`).
+fn bodies(dir: &Path, model: &Model) -> Result<(), PlotError> {
+    let file = dir.join("bodies.csv");
+    let mut heights = Vec::new();
+    let (mut angles, mut speeds) = (Vec::new(), Vec::new());
+    for w in &model.walls {
+        let Some(d) = &w.dynamics else { continue };
+        let only = Some(("body", w.name.as_str()));
+        let c = columns(
+            &file,
+            &[
+                "z_m", "qw", "qx", "qy", "qz", "wx_rad_s", "wy_rad_s", "wz_rad_s",
+            ],
+            only,
+        );
+        heights.push(Series {
+            label: w.name.clone(),
+            points: c[0].clone(),
+        });
+        if let crate::model::JointSpec::Revolute { axis, .. } = d.joint {
+            let a = axis.normalize();
+            // every column of a row parses, so the columns line up
+            let n = c.iter().map(Vec::len).min().unwrap_or(0);
+            let rows: Vec<(f64, [f64; 7])> = (0..n)
+                .map(|k| (c[1][k].0, std::array::from_fn(|j| c[j + 1][k].1)))
+                .collect();
+            angles.push(Series {
+                label: w.name.clone(),
+                points: rows
+                    .iter()
+                    .map(|(t, r)| {
+                        let v = crate::math::Vec3::new(r[1], r[2], r[3]);
+                        (*t, 2.0 * v.dot(a).atan2(r[0]).to_degrees())
+                    })
+                    .map(|(t, x)| {
+                        (
+                            t,
+                            if x > 180.0 {
+                                x - 360.0
+                            } else if x < -180.0 {
+                                x + 360.0
+                            } else {
+                                x
+                            },
+                        )
+                    })
+                    .collect(),
+            });
+            speeds.push(Series {
+                label: w.name.clone(),
+                points: rows
+                    .iter()
+                    .map(|(t, r)| (*t, crate::math::Vec3::new(r[4], r[5], r[6]).dot(a)))
+                    .collect(),
+            });
+        }
+    }
+    if heights.is_empty() {
+        return Ok(());
+    }
+    let mut panels = vec![panel("height of the centre of mass", "z (m)", heights)];
+    if !angles.is_empty() {
+        panels.push(panel("turn about the hinge", "angle (deg)", angles));
+        panels.push(panel("speed about the hinge", "ω (rad/s)", speeds));
+    }
+    let fig = Figure {
+        title: format!("{}: bodies", model.name),
+        columns: 1,
+        panel_size_px: (720, 300),
+        panels,
+    };
+    write_png(&fig, &dir.join("png").join("bodies.png"))
 }

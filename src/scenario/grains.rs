@@ -290,15 +290,44 @@ fn meshes_block(walls: &[Wall], p: Vec3, r: f64) -> bool {
     use crate::geometry::triangle::closest_point;
     use crate::model::WallShape;
     walls.iter().any(|w| match &w.shape {
-        WallShape::Mesh { mesh, .. } => mesh.triangles.iter().any(|t| {
-            let [a, b, c] = t.map(|k| mesh.vertices[k as usize]);
-            let (lo, hi) = (a.min(b).min(c) - r, a.max(b).max(c) + r);
-            p.cmpge(lo).all()
-                && p.cmple(hi).all()
-                && (closest_point(p, a, b, c).0 - p).length_squared() < r * r
-        }),
+        WallShape::Mesh { mesh, .. } => {
+            mesh.triangles.iter().any(|t| {
+                let [a, b, c] = t.map(|k| mesh.vertices[k as usize]);
+                let (lo, hi) = (a.min(b).min(c) - r, a.max(b).max(c) + r);
+                p.cmpge(lo).all()
+                    && p.cmple(hi).all()
+                    && (closest_point(p, a, b, c).0 - p).length_squared() < r * r
+            }) || (w.dynamics.is_some() && inside_solid(mesh, p))
+        }
         _ => false,
     })
+}
+
+/// Whether `p` is inside the solid a closed mesh bounds (a body's): its winding number,
+/// the solid angle the triangles subtend at `p` over 4π (Van Oosterom & Strackee 1983),
+/// is ±1 inside and 0 outside, either orientation.
+fn inside_solid(mesh: &crate::geometry::mesh::TriMeshData, p: Vec3) -> bool {
+    let (lo, hi) = mesh
+        .vertices
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), v| {
+            (l.min(*v), h.max(*v))
+        });
+    if !(p.cmpge(lo).all() && p.cmple(hi).all()) {
+        return false;
+    }
+    let omega: f64 = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|k| mesh.vertices[k as usize] - p);
+            let (la, lb, lc) = (a.length(), b.length(), c.length());
+            let num = a.dot(b.cross(c));
+            let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+            2.0 * num.atan2(den)
+        })
+        .sum();
+    (omega / (4.0 * std::f64::consts::PI)).abs() > 0.5
 }
 
 /// The grains `(centre, diameter, species)` of one fill source.

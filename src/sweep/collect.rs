@@ -5,7 +5,9 @@
 //! `t_end_s`; `lacey_end` and `mixing_time_s` (`mixing.csv`, `run.json`); the mean power
 //! of each moving wall over the last half of the run, `power_<wall>_W` (`walls.csv`, a
 //! box's faces summed), and the contacts' dissipation over it, `dissipation_W`
-//! (`energy.csv`); where a vessel turns, the Froude number at the end and the mean
+//! (`energy.csv`); each body's mean speed about its hinge's axis (else the size of its
+//! spin), its motor's torque and power over the last half, `speed_<body>_rad_s`,
+//! `motor_<body>_Nm`, `motor_power_<body>_W` (`bodies.csv`); where a vessel turns, the Froude number at the end and the mean
 //! dynamic angle over the last half (`drum.csv`); the bulk packing fraction at the end
 //! where the run reports one (`run.json`: not where a wall turns or grains left); where a sink removes grains, the steady discharge rate and its error
 //! from 0.3 s after the orifice opens (or from half the run) to the end
@@ -175,6 +177,50 @@ fn outcomes(dir: &Path) -> Result<HashMap<String, String>, SweepError> {
         out.insert(
             format!("power_{name}_W"),
             cell(mean(by_t.iter().map(|x| x.1))),
+        );
+    }
+    // the bodies: speed about a hinge's axis (else the spin's size), motor torque, power
+    let bodies = late(&table(&dir.join("bodies.csv"))?);
+    for w in scenario["walls"].as_array().into_iter().flatten() {
+        let (Some(name), Some(d)) = (w["name"].as_str(), w.get("dynamics")) else {
+            continue;
+        };
+        let axis: Option<[f64; 3]> = d["joint"]["revolute"]["axis"].as_array().and_then(|a| {
+            Some([
+                a.first()?.as_f64()?,
+                a.get(1)?.as_f64()?,
+                a.get(2)?.as_f64()?,
+            ])
+        });
+        let rows: Vec<&HashMap<String, String>> = bodies
+            .iter()
+            .filter(|r| r.get("body").is_some_and(|b| b == name))
+            .collect();
+        let speed = |r: &HashMap<String, String>| {
+            let w = [
+                num(r, "wx_rad_s")?,
+                num(r, "wy_rad_s")?,
+                num(r, "wz_rad_s")?,
+            ];
+            Some(match axis {
+                Some(a) => {
+                    let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                    (w[0] * a[0] + w[1] * a[1] + w[2] * a[2]) / len
+                }
+                None => (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt(),
+            })
+        };
+        out.insert(
+            format!("speed_{name}_rad_s"),
+            cell(mean(rows.iter().filter_map(|r| speed(r)))),
+        );
+        out.insert(
+            format!("motor_{name}_Nm"),
+            cell(mean(rows.iter().filter_map(|r| num(r, "motor_Nm")))),
+        );
+        out.insert(
+            format!("motor_power_{name}_W"),
+            cell(mean(rows.iter().filter_map(|r| num(r, "motor_power_W")))),
         );
     }
     let drum = table(&dir.join("drum.csv"))?;

@@ -44,6 +44,7 @@ struct Saved {
     world: PhysicsWorld,
     ground: RigidBodyHandle,
     bodies: Vec<Body>,
+    kinematic: Vec<RigidBodyHandle>,
     table: Vec<(f64, f64, f64)>,
     n: usize,
 }
@@ -81,6 +82,8 @@ pub struct BodyWorld {
     world: PhysicsWorld,
     ground: RigidBodyHandle,
     bodies: Vec<Body>,
+    /// Walls moved as prescribed, each on a kinematic body.
+    kinematic: Vec<RigidBodyHandle>,
     hook: MaterialHook,
 }
 
@@ -111,6 +114,7 @@ impl BodyWorld {
             world,
             ground,
             bodies: Vec::new(),
+            kinematic: Vec::new(),
             hook: MaterialHook {
                 table: Vec::new(),
                 n: 0,
@@ -150,6 +154,28 @@ impl BodyWorld {
         let parent = id.map_or(self.ground, |b| self.bodies[b.0].handle);
         self.world.insert_collider(builder, Some(parent));
         Some(())
+    }
+
+    /// A wall moved as prescribed: `shape` (in the wall's own frame) of `material` on a
+    /// kinematic body, which [`Self::place_kinematic`] moves; bodies bounce off it and
+    /// feel its velocity. None as for [`Self::add_collider`].
+    pub fn add_kinematic(&mut self, shape: &BodyShape, material: u32) -> Option<usize> {
+        let h = self
+            .world
+            .insert_body(RigidBodyBuilder::kinematic_position_based());
+        self.kinematic.push(h);
+        let ground = self.ground;
+        self.ground = h;
+        let added = self.add_collider(None, shape, material);
+        self.ground = ground;
+        added.map(|()| self.kinematic.len() - 1)
+    }
+
+    /// Where kinematic wall `k` is at the end of the next step: world = `rot` · own +
+    /// `shift`.
+    pub fn place_kinematic(&mut self, k: usize, rot: Quat, shift: Vec3) {
+        let rb = &mut self.world.bodies[self.kinematic[k]];
+        rb.set_next_kinematic_position(Pose::from_parts(shift, rot));
     }
 
     /// Add a body: its mass properties (`com_m` is where it starts), orientation,
@@ -297,6 +323,7 @@ impl BodyWorld {
             world: &'a PhysicsWorld,
             ground: RigidBodyHandle,
             bodies: &'a [Body],
+            kinematic: &'a [RigidBodyHandle],
             table: Vec<(f64, f64, f64)>,
             n: usize,
         }
@@ -310,6 +337,7 @@ impl BodyWorld {
             world: &self.world,
             ground: self.ground,
             bodies: &self.bodies,
+            kinematic: &self.kinematic,
             table,
             n: self.hook.n,
         })
@@ -323,6 +351,7 @@ impl BodyWorld {
             world: s.world,
             ground: s.ground,
             bodies: s.bodies,
+            kinematic: s.kinematic,
             hook: MaterialHook {
                 table: s
                     .table

@@ -176,6 +176,12 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
     );
     let work = e1[3] - e0[3];
     let lost = (e1[4] - e0[4]) + (e1[1] + e1[2] - e0[1] - e0[2]);
+    eprintln!(
+        "window {:.3}–{:.3} s: motor {work:.6} J, dissipation + dE {lost:.6} J ({:+.3}%)",
+        e0[0],
+        e1[0],
+        100.0 * (lost - work) / work
+    );
     assert!(work > 0.05, "the motor did {work} J");
     assert!(
         ((work - lost) / work).abs() < 0.02,
@@ -188,6 +194,12 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
     let window: Vec<&Vec<f64>> = b.iter().filter(|r| r[0] >= t0 && r[0] <= t1).collect();
     let mean = |k: usize| window.iter().map(|r| r[k]).sum::<f64>() / window.len() as f64;
     let target = 120.0 * std::f64::consts::TAU / 60.0;
+    eprintln!(
+        "speed {:.4} rad/s (target {target:.4}), motor {:.5} N m, grains {:.5} N m",
+        mean(1),
+        mean(2),
+        mean(3)
+    );
     assert!(
         (mean(1) / target - 1.0).abs() < 0.01,
         "speed {} rad/s",

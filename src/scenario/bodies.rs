@@ -368,3 +368,57 @@ fn motor_start(cx: &Ctx, field: &str, d: &DynamicsSpec) -> Result<f64> {
         None => Ok(0.0),
     }
 }
+
+/// Every body at least as heavy as the heaviest grain, in translation and in turning at
+/// its farthest point (I / r² there): the time step is chosen for the grains' contacts,
+/// whose limit is set by their mass against the stiffness; a contact with a lighter body
+/// would oscillate faster than that step can follow (the explicit coupling is stable for
+/// the grains' step only while the body is the heavier partner).
+pub(crate) fn heavier_than_grains(
+    cx: &Ctx,
+    specs: &[WallSpec],
+    walls: &[crate::model::Wall],
+    grains: &crate::model::GrainSet,
+    materials: &[crate::model::Material],
+) -> Result<()> {
+    let heaviest = (0..grains.len())
+        .map(|i| {
+            let r = grains.radius[i];
+            materials[grains.material[i] as usize].density_kg_m3 * 4.0 / 3.0
+                * std::f64::consts::PI
+                * r
+                * r
+                * r
+        })
+        .fold(0.0, f64::max);
+    for w in walls {
+        let (Some(d), WallShape::Mesh { mesh, .. }) = (&w.dynamics, &w.shape) else {
+            continue;
+        };
+        let k = specs.iter().position(|s| s.name == w.name).unwrap_or(0);
+        let reach = mesh
+            .vertices
+            .iter()
+            .map(|v| (*v - d.mass.com_m).length())
+            .fold(0.0, f64::max);
+        let i = &d.mass.inertia_kg_m2;
+        let smallest = i[0][0].min(i[1][1]).min(i[2][2]);
+        let turning = if reach > 0.0 { smallest / (reach * reach) } else { f64::INFINITY };
+        let m = d.mass.mass_kg.min(turning);
+        if m < heaviest {
+            return Err(cx.invalid(
+                format!("walls[{k}].dynamics"),
+                format!(
+                    "makes a body lighter than a grain: {} kg in {} (its mass, or its \
+                     smallest moment of inertia over its reach squared), the heaviest grain {} kg",
+                    num(m),
+                    if m == d.mass.mass_kg { "translation" } else { "turning" },
+                    num(heaviest)
+                ),
+                "make the body heavier (density_kg_m3, mass_kg, inertia_kg_m2): the time step \
+                 is set by the grains and holds only bodies heavier than them",
+            ));
+        }
+    }
+    Ok(())
+}

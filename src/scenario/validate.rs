@@ -184,6 +184,7 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
         .collect();
     let walls = walls::build(&cx, &file.walls, &materials)?;
     let grains = grains::build(&cx, file, &materials, &names, &walls)?;
+    super::bodies::heavier_than_grains(&cx, &file.walls, &walls, &grains, &materials)?;
     let control = run_control::run_control(&cx, &file.run, gravity, &grains, &walls)?;
     let measures = measures::build(&cx, &file.measures, &species, &grains, &walls, gravity)?;
     let model = Model {

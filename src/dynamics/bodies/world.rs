@@ -87,10 +87,11 @@ pub struct BodyWorld {
     hook: MaterialHook,
 }
 
-/// The velocity motor's stiffness factor (1/s, Rapier's acceleration-based model): how
-/// fast a speed error is taken out, bounded by the motor's torque; large, so that the
-/// speed held under a load is the target (the error falls as 1/factor).
-const SPEED_FACTOR: f64 = 1e4;
+/// The velocity motor's stiffness factor (1/s, Rapier's acceleration-based model, whose
+/// velocity constraint is implicit: its softness is 1/(substep × factor)). Large, so that
+/// the speed held under a load is the target: the error under a load T on an inertia I
+/// is about T/(I × factor), 0.5% for the small motor-driven blade at 1e4, below 1e-5 here.
+const SPEED_FACTOR: f64 = 1e7;
 
 impl BodyWorld {
     /// An empty world with `gravity` (m/s²), stepped by `dt_s` in Rapier's default

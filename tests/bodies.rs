@@ -200,13 +200,16 @@ fn a_motor_driven_blade_balances_its_power_and_resumes_bit_identically() {
         mean(2),
         mean(3)
     );
+    // the motor's implicit velocity constraint holds the target to T/(I × factor) ≈ 1e-5
     assert!(
-        (mean(1) / target - 1.0).abs() < 0.01,
+        (mean(1) / target - 1.0).abs() < 1e-3,
         "speed {} rad/s",
         mean(1)
     );
+    // at steady speed the shaft torque is the grains' load: 1% for samples of a torque
+    // over the last step against the load at its end
     assert!(
-        (mean(2) + mean(3)).abs() < 0.05 * mean(2),
+        (mean(2) + mean(3)).abs() < 0.01 * mean(2),
         "motor {} N m, grains {} N m",
         mean(2),
         mean(3)

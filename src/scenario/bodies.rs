@@ -403,7 +403,11 @@ pub(crate) fn heavier_than_grains(
             .fold(0.0, f64::max);
         let i = &d.mass.inertia_kg_m2;
         let smallest = i[0][0].min(i[1][1]).min(i[2][2]);
-        let turning = if reach > 0.0 { smallest / (reach * reach) } else { f64::INFINITY };
+        let turning = if reach > 0.0 {
+            smallest / (reach * reach)
+        } else {
+            f64::INFINITY
+        };
         let m = d.mass.mass_kg.min(turning);
         if m < heaviest {
             return Err(cx.invalid(
@@ -412,7 +416,11 @@ pub(crate) fn heavier_than_grains(
                     "makes a body lighter than a grain: {} kg in {} (its mass, or its \
                      smallest moment of inertia over its reach squared), the heaviest grain {} kg",
                     num(m),
-                    if m == d.mass.mass_kg { "translation" } else { "turning" },
+                    if m == d.mass.mass_kg {
+                        "translation"
+                    } else {
+                        "turning"
+                    },
                     num(heaviest)
                 ),
                 "make the body heavier (density_kg_m3, mass_kg, inertia_kg_m2): the time step \

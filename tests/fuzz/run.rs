@@ -96,7 +96,7 @@ pub fn tmp_dir(name: &str) -> PathBuf {
 }
 
 /// Columns that hold text rather than numbers, by file name.
-const TEXT: &[(&str, &str)] = &[("walls.csv", "wall")];
+const TEXT: &[(&str, &str)] = &[("walls.csv", "wall"), ("bodies.csv", "body")];
 
 /// Columns a run leaves empty where the value is not computed (src/run/observe.rs):
 /// energy.csv's dissipation columns when the grain–grain losses are not tracked,

@@ -350,7 +350,44 @@ pub fn scenario(seed: u64) -> String {
         .iter()
         .map(|s| s.to_string())
         .collect();
-    let (walls, sp) = container(&mut g, d, &mats);
+    let (mut walls, mut sp) = container(&mut g, d, &mats);
+    // a body: a heavy ball, block or rod, free or on a hinge with a spring or a motor,
+    // off the middle row where explicit grains go
+    let rb = 1.5 * d;
+    if g.chance(0.25) && sp.l > 8.0 * rb && sp.h > 4.0 * rb {
+        sp.meshy = true;
+        let mesh = match g.int(0, 2) {
+            0 => json!({"generate": {"kind": "ball", "params": {"radius_m": rb, "segments": 12}}}),
+            1 => {
+                json!({"generate": {"kind": "block", "params": {"size_x_m": rb, "size_y_m": rb, "size_z_m": rb}}})
+            }
+            _ => {
+                json!({"generate": {"kind": "rod", "params": {"radius_m": 0.5 * rb, "length_m": rb, "segments": 12}}})
+            }
+        };
+        let at = json!([0.5 * sp.l, sp.l - 1.5 * rb, 0.5 * sp.h]);
+        let mut mesh = mesh;
+        mesh["translate_m"] = at.clone();
+        let mut dynamics =
+            json!({"kind": "free", "density_kg_m3": 20000, "gravity": g.chance(0.7)});
+        if g.chance(0.5) {
+            let mut hinge = json!({"point_m": at, "axis": g.unit()});
+            match g.int(0, 2) {
+                0 => {
+                    hinge["spring"] = json!({"stiffness_n_m_rad": g.lf(1e-4, 1.0), "damping_n_m_s_rad": g.lf(1e-6, 1e-2)})
+                }
+                1 => {
+                    hinge["motor"] = json!({"rpm": g.f(-120.0, 120.0), "max_torque_n_m": g.lf(1e-4, 1.0), "start_s": g.lf(1e-5, 1e-2)})
+                }
+                _ => hinge["motor"] = json!({"torque_n_m": g.f(-0.01, 0.01)}),
+            }
+            dynamics["kind"] = json!("joint");
+            dynamics["joint"] = json!({"revolute": hinge});
+        }
+        walls.push(
+            json!({"name": "body", "material": g.pick(&mats), "mesh": mesh, "dynamics": dynamics}),
+        );
+    }
     let mut clumps = Vec::new();
     let mut reach = Vec::new();
     if g.chance(0.35) {

@@ -230,8 +230,8 @@ impl Bodies {
         (b.force / l.mass + g, i.inverse() * b.torque)
     }
 
-    /// 1. and 2. of the module doc: step the bodies over the next step and place their
-    /// walls at its end.
+    /// Steps 1 and 2 of the module doc: step the bodies over the step from `time` (s) and
+    /// place their walls at its end.
     pub fn before_step(&mut self, backend: &mut dyn Backend, time: f64) {
         for l in &self.links {
             // the step from `time` on is the first with the motor on
@@ -279,8 +279,9 @@ impl Bodies {
         }
     }
 
-    /// 3.'s end: the grains' load on each body at the step's end, from the ledger's sums
-    /// over the step; a free body's velocity taken to the step's end with it.
+    /// After step 3 of the module doc: the grains' load on each body at the step's end,
+    /// from the ledger's sums over the step; a free body's velocity taken to the step's
+    /// end with it.
     pub fn after_step(&mut self, ledger: &Ledger) {
         let zero = WallLoad::default();
         let dt = self.dt;

@@ -5,8 +5,8 @@
 //!
 //! The world holds only bodies: grains are never in it, so Rapier's solver never sees a
 //! grain contact. The loads a caller applies are reset every step (Rapier's user forces
-//! would persist). Not yet driven by scenarios: this is the body side of grain–body
-//! coupling, validated on its own against closed forms (`tests` of each file).
+//! would persist). This is the body side of grain–body coupling, validated on its own
+//! against closed forms (`tests` of each file); `run::bodies` couples it to the grains.
 
 mod contacts;
 mod mass;

@@ -30,6 +30,34 @@ pub fn cylinder_shell(radius: f64, length: f64, segments: u32) -> TriMeshData {
     }
 }
 
+/// The side of a cylinder wall standing on `base` along the unit `axis` (a
+/// [`cylinder_shell`] turned from y onto `axis`), with its bottom disc as a fan about the
+/// base where `bottom`: the wall as triangles, for pictures and the rigid solver.
+pub fn cylinder_wall(
+    base: Vec3,
+    axis: Vec3,
+    radius: f64,
+    height: f64,
+    segments: u32,
+    bottom: bool,
+) -> TriMeshData {
+    let shell = cylinder_shell(radius, height, segments);
+    let rot = glam::DQuat::from_rotation_arc(Vec3::Y, axis);
+    let mut vertices: Vec<Vec3> = shell.vertices.iter().map(|&p| base + rot * p).collect();
+    let mut triangles = shell.triangles;
+    if bottom {
+        // the shell's even vertices are its bottom ring, in order round the axis
+        let c = vertices.len() as u32;
+        vertices.push(base);
+        let n = c / 2;
+        triangles.extend((0..n).map(|k| [c, 2 * ((k + 1) % n), 2 * k]));
+    }
+    TriMeshData {
+        vertices,
+        triangles,
+    }
+}
+
 /// A closed box from `lo` to `hi` facing outwards (grains outside): a blade or a baffle.
 pub fn cuboid(lo: Vec3, hi: Vec3) -> TriMeshData {
     let corner = |k: u32| {

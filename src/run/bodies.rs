@@ -392,35 +392,14 @@ fn rigid_shape(shape: &WallShape) -> Option<BodyShape> {
             bottom,
             orifice_radius_m,
             ..
-        } => {
-            let shell = crate::geometry::generate::cylinder_shell(*radius_m, *height_m, 48);
-            let rot = Quat::from_rotation_arc(Vec3::Y, *axis);
-            let mut vertices: Vec<Vec3> = shell.vertices.iter().map(|&p| *base + rot * p).collect();
-            let mut triangles = shell.triangles.clone();
-            if *bottom && *orifice_radius_m == 0.0 {
-                // a fan of the bottom ring about the base
-                let c = vertices.len() as u32;
-                vertices.push(*base);
-                let ring: Vec<u32> = (0..vertices.len() as u32 - 1)
-                    .filter(|&k| (vertices[k as usize] - *base).dot(*axis).abs() < 1e-12)
-                    .collect();
-                let e1 = axis.any_orthonormal_vector();
-                let e2 = axis.cross(e1);
-                let mut ring = ring;
-                let angle = |k: &u32| {
-                    let d = vertices[*k as usize] - *base;
-                    d.dot(e2).atan2(d.dot(e1))
-                };
-                ring.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
-                for j in 0..ring.len() {
-                    triangles.push([c, ring[j], ring[(j + 1) % ring.len()]]);
-                }
-            }
-            Some(BodyShape::Mesh(TriMeshData {
-                vertices,
-                triangles,
-            }))
-        }
+        } => Some(BodyShape::Mesh(crate::geometry::generate::cylinder_wall(
+            *base,
+            *axis,
+            *radius_m,
+            *height_m,
+            48,
+            *bottom && *orifice_radius_m == 0.0,
+        ))),
     }
 }
 

@@ -604,9 +604,8 @@ pub fn wall_triangles(
                 height_m,
                 ..
             } => {
-                shell = generate::cylinder_shell(*radius_m, *height_m, 48);
-                let rot = glam::DQuat::from_rotation_arc(Vec3::Y, *axis);
-                own = shell.vertices.iter().map(|&p| *base + rot * p).collect();
+                shell = generate::cylinder_wall(*base, *axis, *radius_m, *height_m, 48, false);
+                own = shell.vertices.clone();
                 faces = &shell.triangles;
             }
             WallShape::Plane { .. } => continue,

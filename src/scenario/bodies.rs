@@ -9,7 +9,7 @@ use crate::model::{BodyMass, Dynamics, JointSpec, Motor, WallShape};
 use super::ScenarioError;
 use super::file::WallSpec;
 use super::file_bodies::{DynamicsSpec, JointFileSpec, MotorSpec};
-use super::validate::{Ctx, num, quoted_list};
+use super::validate::{Ctx, given, num, quoted_list};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -166,15 +166,11 @@ fn mass(
 
 /// The joint: one kind, a direction, ordered limits, a spring and a motor that fit it.
 fn joint(cx: &Ctx, field: &str, j: &JointFileSpec) -> Result<JointSpec> {
-    let given: Vec<&str> = [
+    let given = given(&[
         ("revolute", j.revolute.is_some()),
         ("prismatic", j.prismatic.is_some()),
         ("fixed", j.fixed.is_some()),
-    ]
-    .iter()
-    .filter(|(_, on)| *on)
-    .map(|(k, _)| *k)
-    .collect();
+    ]);
     if given.len() != 1 {
         return Err(cx.invalid(
             field,

@@ -101,6 +101,11 @@ pub(crate) fn vec(v: Vec3Spec) -> String {
     format!("[{}, {}, {}]", num(v[0]), num(v[1]), num(v[2]))
 }
 
+/// The names of the keys given (`on`), in order: for "exactly one of" checks.
+pub(crate) fn given<'a>(keys: &[(&'a str, bool)]) -> Vec<&'a str> {
+    keys.iter().filter(|(_, on)| *on).map(|(k, _)| *k).collect()
+}
+
 /// `"a", "b", "c"`.
 pub(crate) fn quoted_list(names: &[&str]) -> String {
     names

@@ -11,7 +11,7 @@ use crate::model::{Material, Motion, Wall, WallShape};
 
 use super::ScenarioError;
 use super::file::{BoxWallSpec, CylinderWallSpec, MeshWallSpec, MotionSpec, WallSpec};
-use super::validate::{Ctx, num, quoted_list, unique_names, vec};
+use super::validate::{Ctx, given, num, quoted_list, unique_names, vec};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -45,16 +45,12 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
             )?),
             None => None,
         };
-        let given: Vec<&str> = [
+        let given = given(&[
             ("plane", w.plane.is_some()),
             ("box", w.cuboid.is_some()),
             ("cylinder", w.cylinder.is_some()),
             ("mesh", w.mesh.is_some()),
-        ]
-        .iter()
-        .filter(|(_, on)| *on)
-        .map(|(k, _)| *k)
-        .collect();
+        ]);
         if given.len() != 1 {
             let problem = if given.is_empty() {
                 "has no shape".to_string()
@@ -120,15 +116,11 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
 
 /// A wall's motion, checked: one kind, finite values, and no rotation of infinite planes.
 fn motion(cx: &Ctx, field: &str, m: &MotionSpec, w: &WallSpec) -> Result<Motion> {
-    let given: Vec<&str> = [
+    let given = given(&[
         ("rotation", m.rotation.is_some()),
         ("translation", m.translation.is_some()),
         ("oscillation", m.oscillation.is_some()),
-    ]
-    .iter()
-    .filter(|(_, on)| *on)
-    .map(|(k, _)| *k)
-    .collect();
+    ]);
     if given.len() != 1 {
         return Err(cx.invalid(
             field,

@@ -81,4 +81,6 @@ pub struct Dynamics {
     /// When the joint's motor starts (s): before, a speed motor holds the joint at rest
     /// and a prescribed load is off.
     pub motor_start_s: f64,
+    /// The wall of the body the joint holds it to (an earlier wall); None: the world.
+    pub joint_to: Option<usize>,
 }

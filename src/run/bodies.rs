@@ -143,12 +143,19 @@ impl Bodies {
                     } else {
                         Vec3::ZERO
                     };
-                    let id = world.add(
+                    let parent = d.joint_to.and_then(|to| {
+                        links
+                            .iter()
+                            .find(|l: &&Link| l.wall == to)
+                            .map(|l| BodyId(l.id))
+                    });
+                    let id = world.add_to(
                         &d.mass,
                         Quat::IDENTITY,
                         (d.velocity - 0.5 * dt * a0, d.spin),
                         d.gravity,
                         d.joint,
+                        parent,
                     );
                     let own = TriMeshData {
                         vertices: mesh.vertices.iter().map(|v| *v - d.mass.com_m).collect(),
@@ -256,9 +263,7 @@ impl Bodies {
             b.rotation = rotation;
             // the motor's work over the step, at the step's velocity
             b.motor = self.world.motor_torque(id).unwrap_or(0.0);
-            b.motor_power = self.world.joint_axis(id).map_or(0.0, |(axis, turns)| {
-                b.motor * axis.dot(if turns { w } else { v })
-            });
+            b.motor_power = b.motor * self.world.joint_rate(id).unwrap_or(0.0);
             b.joint_work += b.motor_power * dt;
             // the grains see the body's velocity at the end of the step, predicted with
             // the last load (the load of the step's end is not known yet)

@@ -20,6 +20,7 @@ pub(crate) fn dynamics(
     w: &WallSpec,
     shape: &WallShape,
     material_density: f64,
+    earlier: &[crate::model::Wall],
 ) -> Result<Dynamics> {
     let d = w.dynamics.as_ref().expect("a body");
     let field = format!("{base}.dynamics");
@@ -90,6 +91,7 @@ pub(crate) fn dynamics(
         gravity: d.gravity,
         joint,
         motor_start_s: motor_start(cx, &field, d)?,
+        joint_to: joint_to(cx, &field, d, earlier)?,
     })
 }
 
@@ -425,4 +427,47 @@ pub(crate) fn heavier_than_grains(
         }
     }
     Ok(())
+}
+
+/// The earlier body a joint holds this one to, by its wall's name.
+fn joint_to(
+    cx: &Ctx,
+    field: &str,
+    d: &DynamicsSpec,
+    earlier: &[crate::model::Wall],
+) -> Result<Option<usize>> {
+    let Some(j) = d.joint.as_ref() else {
+        return Ok(None);
+    };
+    let (to, kind) = match (&j.revolute, &j.prismatic, &j.fixed) {
+        (Some(r), _, _) => (&r.to, "revolute"),
+        (_, Some(p), _) => (&p.to, "prismatic"),
+        (_, _, Some(f)) => (&f.to, "fixed"),
+        _ => return Ok(None),
+    };
+    let Some(name) = to else {
+        return Ok(None);
+    };
+    match earlier.iter().position(|w| &w.name == name) {
+        Some(k) if earlier[k].dynamics.is_some() => Ok(Some(k)),
+        found => {
+            let bodies: Vec<&str> = earlier
+                .iter()
+                .filter(|w| w.dynamics.is_some())
+                .map(|w| w.name.as_str())
+                .collect();
+            Err(cx.invalid(
+                format!("{field}.joint.{kind}.to"),
+                format!(
+                    "= \"{name}\" is {}",
+                    if found.is_some() { "a wall that is not a body" } else { "not a body above this wall" }
+                ),
+                if bodies.is_empty() {
+                    "a joint holds a body to the world or to a body listed before it in walls; none is: leave out \"to\"".to_string()
+                } else {
+                    format!("name one of the bodies before it: {}", quoted_list(&bodies))
+                },
+            ))
+        }
+    }
 }

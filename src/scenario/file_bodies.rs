@@ -65,10 +65,15 @@ pub struct JointFileSpec {
     pub fixed: Option<FixedSpec>,
 }
 
-/// A weld: no parameters.
+/// A weld, to the world or to another body.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct FixedSpec {}
+pub struct FixedSpec {
+    /// The body this joint holds it to: the name of a wall with `dynamics` that comes
+    /// before this one in `walls`. Default: the world.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<String>,
+}
 
 /// A hinge to the world.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
@@ -87,6 +92,10 @@ pub struct RevoluteSpec {
     /// A motor on the axis. Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<MotorSpec>,
+    /// The body this joint holds it to: the name of a wall with `dynamics` that comes
+    /// before this one in `walls`. Default: the world.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<String>,
 }
 
 /// A slider to the world.
@@ -104,6 +113,10 @@ pub struct PrismaticSpec {
     /// A motor along the axis (`speed_m_s` with `max_force_n`, or `force_n`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<MotorSpec>,
+    /// The body this joint holds it to: the name of a wall with `dynamics` that comes
+    /// before this one in `walls`. Default: the world.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<String>,
 }
 
 /// A torsion spring-damper: torque −k (θ − θ₀) − c θ̇.

@@ -72,7 +72,7 @@ pub(crate) fn build(cx: &Ctx, specs: &[WallSpec], materials: &[Material]) -> Res
         let mut add = |name: String, shape: WallShape| -> Result<()> {
             let dynamics = match w.dynamics {
                 Some(_) => Some(Box::new(super::bodies::dynamics(
-                    cx, &base, w, &shape, density,
+                    cx, &base, w, &shape, density, &out,
                 )?)),
                 None => None,
             };

@@ -26,8 +26,8 @@ pub struct BodyId(pub usize);
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Body {
     handle: RigidBodyHandle,
-    /// The joint, its driven axis and that axis in the world (None for a fixed joint,
-    /// which drives nothing).
+    /// The joint, its driven axis and that axis (unit) in the frame of the joint's first
+    /// body, the world or another body (None for a fixed joint, which drives nothing).
     joint: Option<(ImpulseJointHandle, Option<(JointAxis, Vec3)>)>,
     prescribed: Option<f64>,
     /// A speed motor's target (rad/s or m/s).
@@ -180,15 +180,32 @@ impl BodyWorld {
     }
 
     /// Add a body: its mass properties (`com_m` is where it starts), orientation,
-    /// velocity and spin, whether gravity acts on it, and how it is held.
+    /// velocity and spin, whether gravity acts on it, and how it is held (to the world).
     pub fn add(
+        &mut self,
+        m: &BodyMass,
+        rotation: Quat,
+        motion: (Vec3, Vec3),
+        gravity: bool,
+        joint: JointSpec,
+    ) -> BodyId {
+        self.add_to(m, rotation, motion, gravity, joint, None)
+    }
+
+    /// [`Self::add`] with the joint to body `parent` (added before; None: the world).
+    /// The joint's point and axis are given in the world where both bodies start; the
+    /// pair does not collide (the joint holds it).
+    pub fn add_to(
         &mut self,
         m: &BodyMass,
         rotation: Quat,
         (velocity, spin): (Vec3, Vec3),
         gravity: bool,
         joint: JointSpec,
+        parent: Option<BodyId>,
     ) -> BodyId {
+        let ph = parent.map_or(self.ground, |p| self.bodies[p.0].handle);
+        let p0 = *self.world.bodies[ph].position();
         let inertia = rapier3d_f64::math::Matrix::from_cols_array_2d(&m.inertia_kg_m2);
         let props = MassProperties::with_inertia_matrix(Vec3::ZERO, m.mass_kg, inertia);
         let rb = RigidBodyBuilder::dynamic()
@@ -232,10 +249,10 @@ impl BodyWorld {
             JointSpec::Free => (None, None),
             JointSpec::Fixed => {
                 let j = FixedJointBuilder::new()
-                    .local_frame1(Pose::from_parts(m.com_m, rotation))
+                    .local_frame1(p0.inverse() * Pose::from_parts(m.com_m, rotation))
                     .contacts_enabled(false)
                     .build();
-                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                let h = self.world.insert_impulse_joint(ph, handle, j);
                 (Some((h, None)), None)
             }
             JointSpec::Revolute {
@@ -246,22 +263,25 @@ impl BodyWorld {
                 motor,
             } => {
                 let mut j = RevoluteJointBuilder::new(dir(axis))
-                    .local_anchor1(point_m)
+                    .local_anchor1(p0.inverse_transform_point(point_m))
                     .local_anchor2(local(point_m))
                     .contacts_enabled(false)
                     .build();
-                // the body's axis is the world's at the start
+                // both bodies' axes are the world's at the start
+                j.data
+                    .set_local_axis1(p0.inverse_transform_vector(dir(axis)));
                 j.data.set_local_axis2(rotation.inverse() * dir(axis));
                 if let Some(l) = limits {
                     j.data.set_limits(JointAxis::AngX, l);
                 }
                 drive(&mut j.data, JointAxis::AngX, spring, motor);
-                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                let h = self.world.insert_impulse_joint(ph, handle, j);
                 let torque = match motor {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, Some((JointAxis::AngX, dir(axis))))), torque)
+                let own = p0.inverse_transform_vector(dir(axis));
+                (Some((h, Some((JointAxis::AngX, own)))), torque)
             }
             JointSpec::Prismatic {
                 axis,
@@ -270,21 +290,24 @@ impl BodyWorld {
                 motor,
             } => {
                 let mut j = PrismaticJointBuilder::new(dir(axis))
-                    .local_anchor1(m.com_m)
+                    .local_anchor1(p0.inverse_transform_point(m.com_m))
                     .local_anchor2(Vec3::ZERO)
                     .contacts_enabled(false)
                     .build();
+                j.data
+                    .set_local_axis1(p0.inverse_transform_vector(dir(axis)));
                 j.data.set_local_axis2(rotation.inverse() * dir(axis));
                 if let Some(l) = limits {
                     j.data.set_limits(JointAxis::LinX, l);
                 }
                 drive(&mut j.data, JointAxis::LinX, spring, motor);
-                let h = self.world.insert_impulse_joint(self.ground, handle, j);
+                let h = self.world.insert_impulse_joint(ph, handle, j);
                 let force = match motor {
                     Some(Motor::Torque(t)) => Some(t),
                     _ => None,
                 };
-                (Some((h, Some((JointAxis::LinX, dir(axis))))), force)
+                let own = p0.inverse_transform_vector(dir(axis));
+                (Some((h, Some((JointAxis::LinX, own)))), force)
             }
         };
         self.bodies.push(Body {
@@ -301,18 +324,35 @@ impl BodyWorld {
     /// centre of mass in N m; missing entries: none). The loads last this step only.
     pub fn step(&mut self, loads: &[(Vec3, Vec3)]) {
         for (k, b) in self.bodies.iter().enumerate() {
-            let (mut f, mut t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
-            if let (Some(p), Some((_, Some((axis, dir)))), true) = (b.prescribed, b.joint, b.on) {
-                match axis {
-                    JointAxis::AngX => t += p * dir,
-                    _ => f += p * dir,
-                }
-            }
+            let (f, t) = loads.get(k).copied().unwrap_or((Vec3::ZERO, Vec3::ZERO));
             let rb = &mut self.world.bodies[b.handle];
             rb.reset_forces(false);
             rb.reset_torques(false);
             rb.add_force(f, true);
             rb.add_torque(t, true);
+        }
+        // a prescribed joint load: on the body along the joint's axis as it is now, and
+        // its opposite on the joint's other body (the world takes its own)
+        for b in &self.bodies {
+            let (Some(p), Some((h, Some((axis, own)))), true) = (b.prescribed, b.joint, b.on)
+            else {
+                continue;
+            };
+            let Some(j) = self.world.impulse_joints.get(h) else {
+                continue;
+            };
+            let parent = j.body1();
+            let along = self.world.bodies[parent].position().transform_vector(own) * p;
+            for (handle, sign) in [(b.handle, 1.0), (parent, -1.0)] {
+                if handle == self.ground {
+                    continue;
+                }
+                let rb = &mut self.world.bodies[handle];
+                match axis {
+                    JointAxis::AngX => rb.add_torque(sign * along, true),
+                    _ => rb.add_force(sign * along, true),
+                }
+            }
         }
         self.world.step_with_events(&self.hook, &());
     }
@@ -380,13 +420,22 @@ impl BodyWorld {
         (rb.linvel(), rb.angvel())
     }
 
-    /// The driven axis of a body's joint in the world, and whether it turns (revolute)
-    /// rather than slides; None for a free or fixed body.
-    pub fn joint_axis(&self, id: BodyId) -> Option<(Vec3, bool)> {
-        match self.bodies[id.0].joint {
-            Some((_, Some((axis, dir)))) => Some((dir, axis == JointAxis::AngX)),
-            _ => None,
-        }
+    /// The speed of a body's joint along its driven axis (rad/s or m/s): the body's
+    /// spin (velocity) relative to the joint's other body (the world's, zero) along the
+    /// axis as it is now; None for a free or fixed body.
+    pub fn joint_rate(&self, id: BodyId) -> Option<f64> {
+        let b = &self.bodies[id.0];
+        let (h, Some((axis, own))) = b.joint? else {
+            return None;
+        };
+        let j = self.world.impulse_joints.get(h)?;
+        let (p, c) = (&self.world.bodies[j.body1()], &self.world.bodies[b.handle]);
+        let world_axis = p.position().transform_vector(own);
+        Some(if axis == JointAxis::AngX {
+            (c.angvel() - p.angvel()).dot(world_axis)
+        } else {
+            (c.linvel() - p.linvel()).dot(world_axis)
+        })
     }
 
     /// Switch a body's joint motor on (its target speed, or its prescribed load) or off

@@ -371,3 +371,55 @@ fn a_saved_world_goes_on_bit_identically() {
     assert!(w.pose(b).0.x > 0.1, "{:?}", w.pose(b));
     assert!(BodyWorld::restore(&saved[..saved.len() / 2]).is_err());
 }
+
+#[test]
+fn a_torque_between_two_hinged_bodies_turns_them_apart_and_keeps_their_angular_momentum() {
+    // two discs on one axis in zero gravity, the second hinged to the first (which is
+    // free) with a prescribed torque T: α₂ = T/I₂, α₁ = −T/I₁, total spin zero throughout
+    const TQ: f64 = 0.05;
+    let dt = 1e-4;
+    let mut w = BodyWorld::new(Vec3::ZERO, dt);
+    let disc = |m: f64, r: f64, z: f64| BodyMass {
+        mass_kg: m,
+        com_m: Vec3::new(0.0, 0.0, z),
+        inertia_kg_m2: [
+            [0.25 * m * r * r, 0.0, 0.0],
+            [0.0, 0.25 * m * r * r, 0.0],
+            [0.0, 0.0, 0.5 * m * r * r],
+        ],
+    };
+    let (d1, d2) = (disc(3.0, 0.1, 0.0), disc(1.0, 0.05, 0.02));
+    let still = (Vec3::ZERO, Vec3::ZERO);
+    let a = w.add(&d1, Quat::IDENTITY, still, false, JointSpec::Free);
+    let b = w.add_to(
+        &d2,
+        Quat::IDENTITY,
+        still,
+        false,
+        JointSpec::Revolute {
+            point_m: Vec3::new(0.0, 0.0, 0.01),
+            axis: Vec3::Z,
+            limits: None,
+            spring: None,
+            motor: Some(Motor::Torque(TQ)),
+        },
+        Some(a),
+    );
+    let secs = 0.1;
+    for _ in 0..(secs / dt).round() as usize {
+        w.step(&[]);
+    }
+    let (i1, i2) = (d1.inertia_kg_m2[2][2], d2.inertia_kg_m2[2][2]);
+    let (w1, w2) = (w.velocity(a).1.z, w.velocity(b).1.z);
+    assert!((w2 / (TQ / i2 * secs) - 1.0).abs() < 5e-3, "ω₂ {w2}");
+    assert!((w1 / (-TQ / i1 * secs) - 1.0).abs() < 5e-3, "ω₁ {w1}");
+    assert!(
+        (i1 * w1 + i2 * w2).abs() < 1e-9 * i2 * w2.abs(),
+        "{}",
+        i1 * w1 + i2 * w2
+    );
+    // the joint's rate is the spin of the one relative to the other
+    assert!((w.joint_rate(b).unwrap() - (w2 - w1)).abs() < 1e-12);
+    let (p1, p2) = (w.velocity(a).0, w.velocity(b).0);
+    assert!((d1.mass_kg * p1 + d2.mass_kg * p2).length() < 1e-12);
+}

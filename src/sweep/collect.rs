@@ -283,7 +283,11 @@ pub fn collect(dir: &Path) -> Result<Collected, SweepError> {
     let mut powers: Vec<String> = Vec::new();
     for r in &study.runs {
         let o = outcomes(&Prepared::run_dir(dir, &r.id))?;
-        let mut mine: Vec<&String> = o.keys().filter(|k| k.starts_with("power_")).collect();
+        // the walls' and bodies' own columns, after the fixed head
+        let own = |k: &&String| {
+            k.starts_with("power_") || k.starts_with("speed_") || k.starts_with("motor_")
+        };
+        let mut mine: Vec<&String> = o.keys().filter(own).collect();
         mine.sort();
         for k in mine {
             if !powers.contains(k) {

@@ -265,9 +265,10 @@ mod tests {
         let e = Checkpoint::from_bytes(b"{\"not\": 1}", p).unwrap_err();
         assert!(e.to_string().contains("not a mixdem checkpoint"), "{e}");
         let mut old = MAGIC.to_vec();
-        old.extend_from_slice(&7u32.to_le_bytes());
+        old.extend_from_slice(&(FORMAT - 1).to_le_bytes());
         let e = Checkpoint::from_bytes(&old, p).unwrap_err();
-        assert!(e.to_string().contains("it is format 7"), "{e}");
+        let want = format!("it is format {}", FORMAT - 1);
+        assert!(e.to_string().contains(&want), "{e}");
         let mut cut = MAGIC.to_vec();
         cut.extend_from_slice(&FORMAT.to_le_bytes());
         cut.extend_from_slice(&[3, 1]);

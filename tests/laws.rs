@@ -25,6 +25,7 @@ const GEO: PairGeometry = PairGeometry {
     r_eff: 0.005,
     m_eff: 1e-3,
     i_roll: 1e-8,
+    radii: (0.01, 0.01),
 };
 
 /// Hertz force is −dU/dδ of U = (8/15) E* √R* δ^{5/2}, and its stiffness is dF/dδ

@@ -99,6 +99,7 @@ pub fn bed_model() -> Model {
             friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
             rolling: RollingLawKind::None,
             clamp_attractive: false,
+            cohesion: Default::default(),
         },
         species: vec![Species { name: "bed".into() }],
         grains,

@@ -15,12 +15,15 @@ pub struct ContactState {
     pub delta_max: f64,
     /// The contact slides (dynamic friction applies).
     pub sliding: bool,
+    /// The pair is bonded by a cohesion law that acts beyond contact (a JKR neck, a liquid
+    /// bridge): it touched since the bond last broke. Kept while the grains are apart.
+    pub bonded: bool,
 }
 
 impl ContactState {
     /// The same contact's history seen from its other grain (the pair (j, i) for (i, j)):
     /// the tangential spring ξ and the rolling torque are each grain's opposite, so they
-    /// change sign; the largest overlap and the sliding flag are the pair's.
+    /// change sign; the largest overlap and the sliding and bond flags are the pair's.
     pub fn swapped(self) -> ContactState {
         ContactState {
             xi: -self.xi,

@@ -9,6 +9,7 @@
 //! *i* towards the wall); the overlap δ > 0 in contact; δ̇ > 0 while the grains approach.
 //! Every returned force and torque acts on grain *i*; grain *j* gets the opposite force.
 
+pub mod cohesion;
 pub mod damping;
 pub mod history;
 pub mod normal;
@@ -33,6 +34,9 @@ pub struct PairGeometry {
     /// [uses it](rolling::RollingLaw::uses_inertia) reads it; for a grain pair whose law does
     /// not, it is left at 0 (see `dynamics::evaluate_pair`).
     pub i_roll: f64,
+    /// The radii of grain i and of grain j (m); the second is infinite for a wall. Read
+    /// only by the cohesion laws that need them (SJKR's contact circle, a bridge's volume).
+    pub radii: (f64, f64),
 }
 
 /// The Hertzian scale of a contact, taken once and shared by the laws that need it (the
@@ -91,6 +95,10 @@ pub struct ContactOutput {
     pub fn_elastic: f64,
     /// Viscous part of `fn_n` (N); 0 when the force is clamped.
     pub fn_viscous: f64,
+    /// Adhesive part of `fn_n` from the cohesion law (N, < 0 attractive).
+    pub fn_adhesive: f64,
+    /// Viscous part of `fn_n` from the cohesion law (a bridge's lubrication, N).
+    pub fn_cohesive_viscous: f64,
     /// Tangential force on i (N), in the tangent plane.
     pub ft: Vec3,
     /// Rolling resistance torque on i (N m).

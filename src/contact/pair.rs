@@ -5,6 +5,8 @@
 //! [`PairTable::new`] composes every law as the scenario states it; [`PairTable::pruned`]
 //! drops the parts whose coefficients make them give zero (see `run::needs`).
 
+use super::cohesion::{BridgeVolume, Dmt, Jkr, LiquidBridge, Sjkr};
+use super::cohesion::{Cohesion, CohesionLaw};
 use super::damping::{Shape, zeta_for};
 use super::normal::{
     Generalized, Hertz, HertzMindlin, LinearSpringDashpot, NormalLaw, WaltonBraun,
@@ -12,7 +14,10 @@ use super::normal::{
 use super::rolling::{ConstantTorque, RollingLaw, SpringDashpot};
 use super::tangential::{Coulomb, GeneralizedTangential, LinearSpring, Mindlin, TangentialLaw};
 use super::{ContactOutput, ContactScale, ContactState, Kinematics, PairGeometry};
-use crate::model::{Material, Model, NormalLawKind, RollingLawKind, TangentialLawKind};
+use crate::model::{
+    Cohesion as CohesionModel, CohesionLawKind, Material, Model, NormalLawKind, RollingLawKind,
+    TangentialLawKind,
+};
 
 /// Everything needed to evaluate one contact of a material pair.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,8 +30,10 @@ pub struct PairLaw {
     pub rolling: RollingLaw,
     /// Friction coefficients.
     pub friction: Coulomb,
-    /// Clamp attractive normal force to zero.
+    /// Clamp attractive normal force to zero (the normal law's; cohesion is added after).
     pub clamp: bool,
+    /// Cohesion law.
+    pub cohesion: CohesionLaw,
 }
 
 impl PairLaw {
@@ -38,6 +45,9 @@ impl PairLaw {
         k: &Kinematics,
         s: &mut ContactState,
     ) -> ContactOutput {
+        if !self.cohesion.is_none() {
+            return self.evaluate_cohesive(g, k, s);
+        }
         // the Hertzian scale, once, for the laws that use it
         let c = if self.normal.uses_scale() || self.tangential.uses_scale() {
             ContactScale::new(g, k.overlap)
@@ -61,6 +71,64 @@ impl PairLaw {
             fn_n,
             fn_elastic: elastic,
             fn_viscous: viscous,
+            ft,
+            m_roll,
+            ..Default::default()
+        }
+    }
+
+    /// [`Self::evaluate`] with a cohesion law: its force is added to the (clamped) normal
+    /// force, and the Coulomb and rolling limits see |F_n + offset|, the net normal load
+    /// with the law's offset (JKR's 2F_c). A bonded pair apart (δ ≤ 0) has only the
+    /// cohesive force; its tangential and rolling springs end.
+    #[inline(never)]
+    fn evaluate_cohesive(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        s: &mut ContactState,
+    ) -> ContactOutput {
+        let Cohesion {
+            adhesive,
+            viscous: coh_viscous,
+            friction_offset,
+        } = self.cohesion.force(g, k.overlap, k.overlap_rate, s);
+        if k.overlap <= 0.0 {
+            s.xi = Default::default();
+            s.m_roll = Default::default();
+            s.sliding = false;
+            return ContactOutput {
+                fn_n: adhesive + coh_viscous,
+                fn_adhesive: adhesive,
+                fn_cohesive_viscous: coh_viscous,
+                ..Default::default()
+            };
+        }
+        let c = if self.normal.uses_scale() || self.tangential.uses_scale() {
+            ContactScale::new(g, k.overlap)
+        } else {
+            ContactScale::default()
+        };
+        let nf = self.normal.force_scaled(g, k, &c, s);
+        let total = nf.total();
+        let clamped = self.clamp && total < 0.0;
+        let (repulsive, elastic, viscous) = if clamped {
+            (0.0, 0.0, 0.0)
+        } else {
+            (total, nf.elastic, nf.viscous)
+        };
+        let fn_n = repulsive + adhesive + coh_viscous;
+        let load = (fn_n + friction_offset).abs();
+        let ft = self
+            .tangential
+            .force_scaled(g, k, &c, load, &self.friction, s);
+        let m_roll = self.rolling.torque(g, k, load, nf.stiffness, s);
+        ContactOutput {
+            fn_n,
+            fn_elastic: elastic,
+            fn_viscous: viscous,
+            fn_adhesive: adhesive,
+            fn_cohesive_viscous: coh_viscous,
             ft,
             m_roll,
         }
@@ -143,6 +211,15 @@ impl PairTable {
         }
         self.roll_inertia = self.laws.iter().any(|l| l.rolling.uses_inertia());
         self
+    }
+
+    /// The largest gap (m) at which a cohesive bond of some pair can hold between grains
+    /// of radii up to `r_max` (m): 0 without a law that acts beyond contact.
+    pub fn reach(&self, r_max: f64) -> f64 {
+        self.laws
+            .iter()
+            .map(|l| l.cohesion.reach(r_max))
+            .fold(0.0, f64::max)
     }
 
     /// Whether some pair's rolling law reads the rolling inertia (else a grain pair's
@@ -235,6 +312,59 @@ impl PairTable {
             rolling,
             friction: Coulomb::new(c.mu_static, c.mu_dynamic, &laws.friction),
             clamp,
+            cohesion: cohesion_law(&laws.cohesion, (a as usize, b as usize), e_star),
         }
     }
+}
+
+/// The cohesion law of materials `a` and `b` (grain i of `a`): none where the law is absent
+/// or its coefficient for the pair is zero (it could only give zero).
+fn cohesion_law(c: &CohesionModel, (a, b): (usize, usize), e_star: f64) -> CohesionLaw {
+    if c.law == CohesionLawKind::None {
+        return CohesionLaw::None;
+    }
+    let n = c.liquid_fraction.len();
+    let k = &c.pairs[a * n + b];
+    match c.law {
+        CohesionLawKind::None => CohesionLaw::None,
+        CohesionLawKind::Jkr if k.work_of_adhesion_j_m2 > 0.0 => CohesionLaw::Jkr(Jkr {
+            w: k.work_of_adhesion_j_m2,
+            e_star,
+        }),
+        CohesionLawKind::Dmt if k.work_of_adhesion_j_m2 > 0.0 => CohesionLaw::Dmt(Dmt {
+            w: k.work_of_adhesion_j_m2,
+        }),
+        CohesionLawKind::Sjkr if k.cohesion_energy_density_j_m3 > 0.0 => CohesionLaw::Sjkr(Sjkr {
+            k: k.cohesion_energy_density_j_m3,
+        }),
+        CohesionLawKind::LiquidBridge if k.surface_tension_n_m > 0.0 => {
+            let volume = match c.bridge_volume_m3 {
+                Some(v) => BridgeVolume::Fixed(v),
+                None => BridgeVolume::Content(c.liquid_fraction[a], c.liquid_fraction[b]),
+            };
+            let law = LiquidBridge::new(
+                k.surface_tension_n_m,
+                k.contact_angle_rad,
+                volume,
+                k.viscosity_pa_s,
+            );
+            if law.bridge_volume((1.0, 1.0)) > 0.0 {
+                CohesionLaw::Bridge(law)
+            } else {
+                CohesionLaw::None
+            }
+        }
+        _ => CohesionLaw::None,
+    }
+}
+
+/// The largest gap (m) at which a cohesive bond of `model` can hold (0 without cohesion,
+/// or with laws that act only in contact): the neighbour list and the wall pass keep pairs
+/// out to it.
+pub fn cohesion_reach(model: &Model) -> f64 {
+    if model.laws.cohesion.law == CohesionLawKind::None {
+        return 0.0;
+    }
+    let r_max = model.grains.radius.iter().copied().fold(0.0, f64::max);
+    PairTable::new(model).reach(r_max)
 }

@@ -202,6 +202,7 @@ pub fn grain_pair_close(
         r_eff: ri * rj / rsum,
         m_eff: mi * mj / (mi + mj),
         i_roll: 0.0,
+        radii: (ri, rj),
     };
     Some(GrainPair {
         kin,
@@ -281,6 +282,7 @@ pub fn wall_contact(s: &GrainState, i: usize, c: &WallContact, dt: f64) -> WallP
             r_eff: r,
             m_eff: m,
             i_roll: s.inertia[i] + m * r * r,
+            radii: (r, f64::INFINITY),
         },
         arm: a,
     }
@@ -375,4 +377,7 @@ pub struct Interactions {
     pub correct_edges: bool,
     /// Sum the grain–grain contacts' losses into the ledger (`run::Needs::losses`).
     pub losses: bool,
+    /// The largest gap at which a cohesive bond holds (m; `contact::pair::cohesion_reach`):
+    /// wall contacts are sought out to it. 0 without one.
+    pub reach: f64,
 }

@@ -42,6 +42,12 @@ pub struct Loss {
     pub friction: f64,
     /// Rolling resistance, −M_r·ω_rel.
     pub rolling: f64,
+    /// Power into the cohesion law's adhesive force, F_adh δ̇: its stored energy's rate
+    /// (zero over a contact's life for DMT and SJKR), and the energy a JKR neck or a
+    /// liquid bridge takes when it breaks.
+    pub adhesion: f64,
+    /// The cohesion law's viscous force, F_visc δ̇ (a bridge's lubrication).
+    pub cohesive_viscous: f64,
 }
 
 impl Loss {
@@ -54,13 +60,16 @@ impl Loss {
             normal_elastic: out.fn_elastic * k.overlap_rate,
             friction: -out.ft.dot(k.v_t),
             rolling: -out.m_roll.dot(k.w_rel),
+            adhesion: out.fn_adhesive * k.overlap_rate,
+            cohesive_viscous: out.fn_cohesive_viscous * k.overlap_rate,
         }
     }
 }
 
-/// Energy taken by contacts (J, fixed point), by mechanism as in [`Loss`].
+/// Energy taken by contacts (J, fixed point), by mechanism as in [`Loss`]: the four of
+/// every contact law, then the cohesion law's two.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct LossSum([i128; 4]);
+pub struct LossSum([i128; 4], [i128; 2]);
 
 impl LossSum {
     /// Add a contact's loss over one step of `dt` (s).
@@ -69,6 +78,11 @@ impl LossSum {
         let parts = [l.damping, l.normal_elastic, l.friction, l.rolling];
         for (s, p) in self.0.iter_mut().zip(parts) {
             *s += fixed(p * dt);
+        }
+        // only a cohesive contact has these: the others skip two roundings
+        if l.adhesion != 0.0 || l.cohesive_viscous != 0.0 {
+            self.1[0] += fixed(l.adhesion * dt);
+            self.1[1] += fixed(l.cohesive_viscous * dt);
         }
     }
 
@@ -79,12 +93,17 @@ impl LossSum {
         for (a, b) in m.0.iter_mut().zip(o.0) {
             *a += b;
         }
+        for (a, b) in m.1.iter_mut().zip(o.1) {
+            *a += b;
+        }
         m
     }
 
-    /// In joules: damping, normal elastic, friction, rolling.
-    pub fn joules(&self) -> [f64; 4] {
-        self.0.map(to_si)
+    /// In joules: damping, normal elastic, friction, rolling, adhesion, cohesive viscous.
+    pub fn joules(&self) -> [f64; 6] {
+        let [a, b, c, d] = self.0.map(to_si);
+        let [e, f] = self.1.map(to_si);
+        [a, b, c, d, e, f]
     }
 }
 

@@ -306,6 +306,7 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
                         r_eff: r * rb / (r + rb),
                         m_eff: m * mb / (m + mb),
                         i_roll: ia * ib / (ia + ib),
+                        radii: (r, rb),
                     },
                 ));
             }
@@ -318,6 +319,7 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
                     m_eff: m,
                     // as the wall contacts take it: about the contact point
                     i_roll: inertia(r, m) + m * r * r,
+                    radii: (r, f64::INFINITY),
                 },
             ));
         }

@@ -200,6 +200,7 @@ pub fn run_sweep(sweep: &Sweep, mut progress: impl FnMut(&AccuracyRow)) -> Vec<A
                 r_eff: 0.5 * r,
                 m_eff: 0.5 * sphere_mass(r, 2800.0),
                 i_roll: 0.0,
+                radii: (r, r),
             };
             let d = crate::contact::normal::hertz::max_overlap(e_star, &g, 2.0 * v);
             let f_ref = 4.0 / 3.0 * e_star * g.r_eff.sqrt() * d.powf(1.5);

@@ -42,6 +42,7 @@ pub fn laws(normal: NormalLawKind, tangential: TangentialLawKind, clamp: bool) -
         friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
         rolling: RollingLawKind::None,
         clamp_attractive: clamp,
+        cohesion: Default::default(),
     }
 }
 

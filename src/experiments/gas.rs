@@ -76,11 +76,13 @@ pub fn elastic_gas(steps: usize, backend: BackendKind) -> GasRun {
         r_eff: 0.5 * R,
         m_eff: 0.5 * m,
         i_roll: 0.0,
+        radii: (R, R),
     };
     let wall = PairGeometry {
         r_eff: R,
         m_eff: m,
         i_roll: 0.0,
+        radii: (R, f64::INFINITY),
     };
     let t_c = contact_time(e_star, &pair, 2.0 * v_max).min(contact_time(e_star, &wall, v_max));
     let dt = t_c / 50.0;

@@ -81,6 +81,7 @@ pub(super) fn box_model(n: usize, layers: usize, d: f64) -> Model {
         friction: FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 },
         rolling: RollingLawKind::None,
         clamp_attractive: true,
+        cohesion: Default::default(),
     };
     let control = RunControl {
         sink_below_z_m: None,

@@ -113,4 +113,64 @@ pub struct ContactLaws {
     /// Clamp attractive normal force to zero (grains separate when F_n reaches 0); the
     /// damping is then chosen so the requested e is what comes out.
     pub clamp_attractive: bool,
+    /// Cohesion, added to the normal law.
+    pub cohesion: Cohesion,
+}
+
+/// Which cohesion law acts on every contact (`contact.cohesion.law`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub enum CohesionLawKind {
+    /// No cohesion (the default).
+    #[default]
+    None,
+    /// JKR with the hysteresis of contact (`contact::cohesion::Jkr`).
+    Jkr,
+    /// DMT (`contact::cohesion::Dmt`).
+    Dmt,
+    /// LIGGGHTS' simplified JKR (`contact::cohesion::Sjkr`).
+    Sjkr,
+    /// Capillary liquid bridges (`contact::cohesion::LiquidBridge`).
+    LiquidBridge,
+}
+
+impl CohesionLawKind {
+    /// The law's name in a scenario.
+    pub fn name(&self) -> &'static str {
+        match self {
+            CohesionLawKind::None => "none",
+            CohesionLawKind::Jkr => "jkr",
+            CohesionLawKind::Dmt => "dmt",
+            CohesionLawKind::Sjkr => "sjkr",
+            CohesionLawKind::LiquidBridge => "liquid_bridge",
+        }
+    }
+}
+
+/// The cohesion coefficients of one material pair (the mix of the two materials' values,
+/// or the scenario's override).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct CohesionCoefficients {
+    /// Work of adhesion w (J/m²; 2γ_s for like solids), JKR and DMT.
+    pub work_of_adhesion_j_m2: f64,
+    /// Cohesion energy density k (J/m³), SJKR.
+    pub cohesion_energy_density_j_m3: f64,
+    /// Surface tension γ of the liquid (N/m), bridges.
+    pub surface_tension_n_m: f64,
+    /// Contact angle θ of the liquid on the solids (rad), bridges.
+    pub contact_angle_rad: f64,
+    /// Viscosity η of the liquid (Pa s), bridges' lubrication; 0: none.
+    pub viscosity_pa_s: f64,
+}
+
+/// Cohesion in a run: the law and its coefficients.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Cohesion {
+    /// The law.
+    pub law: CohesionLawKind,
+    /// Coefficients by material pair, `pairs[a * n + b]`, symmetric (empty without a law).
+    pub pairs: Vec<CohesionCoefficients>,
+    /// Each material's liquid content: liquid volume over grain volume (bridges).
+    pub liquid_fraction: Vec<f64>,
+    /// Every bridge's volume (m³), instead of one from the liquid content.
+    pub bridge_volume_m3: Option<f64>,
 }

@@ -15,7 +15,10 @@ mod walls;
 pub use bodies::{BodyMass, Dynamics, JointSpec, Motor};
 pub use clumps::{ClumpSet, ClumpTemplate, NO_CLUMP};
 pub use grains::{GrainSet, Species};
-pub use laws::{ContactLaws, FrictionMode, NormalLawKind, RollingLawKind, TangentialLawKind};
+pub use laws::{
+    Cohesion, CohesionCoefficients, CohesionLawKind, ContactLaws, FrictionMode, NormalLawKind,
+    RollingLawKind, TangentialLawKind,
+};
 pub use measures::{
     Coloring, MarkovSpec, Measures, MixingSpec, Snapshots, Tracer, VesselAxis, View,
 };

@@ -30,7 +30,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const UNSTABLE_FILE: &str = "unstable.bin";
 
 const MAGIC: &[u8; 8] = b"MIXDEMCK";
-const FORMAT: u32 = 7;
+const FORMAT: u32 = 8;
 /// Magic, format, payload length, CRC-32.
 const HEADER: usize = 8 + 4 + 8 + 4;
 

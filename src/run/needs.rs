@@ -35,7 +35,8 @@
 //! (ξ, the sliding flag, the rolling spring) differ, and they enter no force.
 
 use crate::model::{
-    Model, NormalLawKind, PairCoefficients, RollingLawKind, TangentialLawKind, WallShape,
+    CohesionLawKind, Model, NormalLawKind, PairCoefficients, RollingLawKind, TangentialLawKind,
+    WallShape,
 };
 
 /// The parts of the computation a run does.
@@ -81,7 +82,9 @@ impl Needs {
             tangential,
             rolling,
             rotation: tangential || rolling || !model.grains.clumps.is_empty(),
-            losses: model.walls.iter().any(|w| {
+            // a cohesive scene books its adhesion (energy.csv)
+            losses: model.laws.cohesion.law != CohesionLawKind::None
+                || model.walls.iter().any(|w| {
                 w.moves()
                     || matches!(w.shape, WallShape::Cylinder { angular_velocity_rad_s, .. } if angular_velocity_rad_s != 0.0)
             }),

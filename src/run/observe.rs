@@ -25,7 +25,7 @@ use crate::math::Vec3;
 use crate::measure::dispersion::{Dispersion, Tracks, dispersion};
 use crate::measure::drum::drum_state;
 use crate::measure::mixing::lacey;
-use crate::model::{Coloring, Model, Tracer, WallShape};
+use crate::model::{CohesionLawKind, Coloring, Model, Tracer, WallShape};
 use crate::output::render::{SPECIES_COLOURS, Scene, cool_warm, write_snapshot};
 use crate::output::vtk::{Points, particles_vtp, pvd, triangles_vtp};
 use crate::output::{BackgroundWriter, OutputError, Table, clump_id};
@@ -77,7 +77,14 @@ pub struct Observers<'m> {
 fn header(k: usize, model: &Model) -> String {
     match k {
         0 => "t_s,wall,force_x_N,force_y_N,force_z_N,torque_x_Nm,torque_y_Nm,torque_z_Nm,torque_Nm,omega_rad_s,power_W,work_J".into(),
-        1 => "t_s,ke_J,pe_grav_J,wall_power_W,dissipation_W,damping_W,normal_elastic_W,friction_W,rolling_W,wall_work_J,dissipated_J,balance_J".into(),
+        1 => {
+            let cohesion = if model.laws.cohesion.law == CohesionLawKind::None {
+                ""
+            } else {
+                ",adhesion_W,cohesion_viscous_W"
+            };
+            format!("t_s,ke_J,pe_grav_J,wall_power_W,dissipation_W,damping_W,normal_elastic_W,friction_W,rolling_W{cohesion},wall_work_J,dissipated_J,balance_J")
+        }
         2 => "t_s,lacey,rsd,tracer_fraction,cells,mean_count,cell_m,min_count".into(),
         3 => {
             let mut h = String::from("t_s,tau_s,grains,var_x_m2,var_y_m2,var_z_m2,D_x_m2_s,D_y_m2_s,D_z_m2_s");
@@ -260,7 +267,10 @@ impl<'m> Observers<'m> {
         );
         self.state.joint_work_j = joints;
         let (l1, l0) = (loss(&ledger.loss), loss(&self.state.last.loss));
-        let parts: Vec<f64> = (0..4).map(|k| (l1[k] - l0[k]) / dt).collect();
+        // the cohesion law's two columns only where a scene has one
+        let cohesive = model.laws.cohesion.law != CohesionLawKind::None;
+        let n = if cohesive { 6 } else { 4 };
+        let parts: Vec<f64> = (0..n).map(|k| (l1[k] - l0[k]) / dt).collect();
         let dissipated: f64 = l1.iter().sum();
         let balance = energy - self.state.e0_j - w1 + dissipated;
         let (body_ke, body_pe, _) = sim.bodies.as_ref().map_or((0.0, 0.0, 0.0), |b| b.energy());
@@ -273,17 +283,14 @@ impl<'m> Observers<'m> {
         // without the grain–grain losses (no wall moves: `run::Needs::losses`) the
         // dissipation columns stay empty rather than show the wall contacts' share alone
         if !sim.interactions.losses {
-            return self.table(1, &format!("{head},,,,,,{w1:e},,"));
+            let empty = if cohesive { ",,,,,,,," } else { ",,,,,," };
+            return self.table(1, &format!("{head}{empty}{w1:e},,"));
         }
-        let p = &parts;
-        let row = format!(
-            "{head},{:e},{:e},{:e},{:e},{:e},{w1:e},{dissipated:e},{balance:e}",
-            p.iter().sum::<f64>(),
-            p[0],
-            p[1],
-            p[2],
-            p[3]
-        );
+        let mut row = format!("{head},{:e}", parts.iter().sum::<f64>());
+        for p in &parts {
+            row.push_str(&format!(",{p:e}"));
+        }
+        row.push_str(&format!(",{w1:e},{dissipated:e},{balance:e}"));
         self.table(1, &row)
     }
 

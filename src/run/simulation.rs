@@ -47,6 +47,7 @@ impl Simulation {
             dt,
             correct_edges: false,
             losses: needs.losses,
+            reach: crate::contact::pair::cohesion_reach(model),
         };
         let mut sim = Simulation {
             state: GrainState::new(model),

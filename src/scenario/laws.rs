@@ -77,5 +77,6 @@ pub(crate) fn laws(cx: &Ctx, c: &ContactSpec) -> Result<ContactLaws, ScenarioErr
         friction,
         rolling,
         clamp_attractive: c.clamp_attractive,
+        cohesion: Default::default(),
     })
 }

@@ -32,6 +32,8 @@ pub struct Eval<'a> {
     pub correct: bool,
     /// Book the energy the contacts take (`Interactions::losses`).
     pub losses: bool,
+    /// The largest gap of a cohesive bond (m, `Interactions::reach`).
+    pub reach: f64,
 }
 
 impl Eval<'_> {
@@ -71,10 +73,34 @@ pub(super) fn eval_entry(
     let (i, j) = (e.i as usize, e.j as usize);
     let (d, rsum) = (s.x[j] - s.x[i], s.radius[i] + s.radius[j]);
     if d.length_squared() >= rsum * rsum {
+        if *active && state.bonded {
+            return eval_bonded(s, (i, j), d, active, state, cx);
+        }
         ended(active, state);
         return None;
     }
     eval_close(s, (i, j), d, active, state, cx)
+}
+
+/// [`eval_entry`] for a pair apart that a cohesion law bonds (a JKR neck, a liquid bridge):
+/// its law gives the bond's force or breaks it, ending the contact.
+#[inline(never)]
+fn eval_bonded(
+    s: &GrainState,
+    (i, j): (usize, usize),
+    d: Vec3,
+    active: &mut bool,
+    state: &mut ContactState,
+    cx: Eval<'_>,
+) -> Option<(PairForces, (f64, f64))> {
+    let c = grain_pair_close(s, i, j, d, cx.dt, cx.laws.uses_roll_inertia())?;
+    let law = cx.laws.get(s.material[i], s.material[j]);
+    let p = evaluate_pair(&c, law, state, false, cx.dt, cx.correct);
+    if !state.bonded {
+        ended(active, state);
+        return None;
+    }
+    Some((p, (c.kin.overlap, c.d_min)))
 }
 
 /// [`eval_entry`] for a pair whose centres are closer than the sum of the radii.

@@ -141,7 +141,8 @@ impl<S: Search> Engine<S> {
         }
         Engine {
             search,
-            list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model))),
+            list: NeighbourList::new(opts.skin_m.unwrap_or_else(|| default_skin(model)))
+                .with_reach(crate::contact::pair::cohesion_reach(model)),
             walls: engine_walls(model),
             near: NearWalls::default(),
             // building a pool fails only if the OS refuses threads; fall back to one thread
@@ -316,7 +317,7 @@ impl<S: Search> Engine<S> {
             self.search.place_walls(&poses);
         }
         self.list.rebuild(s, &mut self.search);
-        let skin = self.list.skin;
+        let skin = self.list.skin + self.list.reach;
         self.near
             .rebuild(&self.walls, &poses, &self.search, s, skin, time);
         for d in self.walls.iter_mut().filter_map(|w| w.driven.as_mut()) {

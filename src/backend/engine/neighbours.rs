@@ -71,6 +71,9 @@ pub struct NeighbourList {
     pub(super) x_ref: Vec<Vec3>,
     /// Skin distance (m).
     pub skin: f64,
+    /// The largest gap at which a cohesive bond holds (m): pairs are listed out to
+    /// r_i + r_j + reach + skin, so a bonded pair stays listed while it can hold.
+    pub reach: f64,
     /// Number of builds so far.
     pub builds: u64,
     /// Grains removed at the last build (a removal forces the next one).
@@ -84,6 +87,11 @@ impl NeighbourList {
             skin,
             ..Default::default()
         }
+    }
+
+    /// The list with pairs kept out to `reach` (m) beyond contact.
+    pub fn with_reach(self, reach: f64) -> Self {
+        NeighbourList { reach, ..self }
     }
 
     /// The touching pairs, in entry order, with their histories.
@@ -133,13 +141,13 @@ impl NeighbourList {
     }
 
     /// Rebuild from the candidates of `search`: keep the pairs closer than
-    /// r_i + r_j + skin that are not two spheres of one clump, sort them by (i, j) and carry the histories of the pairs that
+    /// r_i + r_j + skin (+ reach) that are not two spheres of one clump, sort them by (i, j) and carry the histories of the pairs that
     /// stay listed.
     pub fn rebuild<S: Search>(&mut self, s: &GrainState, search: &mut S) {
         let n = s.len();
         let mut cand = Vec::with_capacity(self.entries.len() + n);
-        search.grain_pairs(s, self.skin, &mut cand);
-        let skin = self.skin;
+        search.grain_pairs(s, self.skin + self.reach, &mut cand);
+        let skin = self.skin + self.reach;
         for p in cand.iter_mut() {
             if p[0] > p[1] {
                 p.swap(0, 1);

@@ -306,6 +306,7 @@ mod tests {
             m_roll: Vec3::X,
             delta_max: 0.5,
             sliding: true,
+            bonded: true,
         };
         let pairs = vec![(Entry { i: 0, j: 1 }, st), (Entry { i: 1, j: 2 }, st)];
         let out = remap_pairs(pairs, &[2, 0, 1]);

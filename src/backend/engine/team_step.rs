@@ -245,6 +245,7 @@ impl<S: Search> Engine<S> {
             dt: ia.dt,
             correct: ia.correct_edges,
             losses: ia.losses,
+            reach: ia.reach,
         };
         let base_step = *base_step;
         let n = s.len();

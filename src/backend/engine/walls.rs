@@ -234,6 +234,13 @@ impl WallPass<'_> {
         scr: &mut Scratch,
     ) -> (GrainForces, StepStats) {
         let (c, r) = (s.x[i], s.radius[i]);
+        // contacts are sought out to a cohesive bond's reach (0 without one: r exactly)
+        let reach = self.eval.reach;
+        let r_seek = r + reach;
+        let real = |pc: &AnalyticContact| AnalyticContact {
+            overlap: pc.overlap - reach,
+            ..*pc
+        };
         let mut acc = GrainForces::default();
         let mut stats = StepStats::default();
         if near.walls.is_empty() {
@@ -270,15 +277,16 @@ impl WallPass<'_> {
             };
             match &wall.geom {
                 WallGeom::Plane { point, normal } => {
-                    if let Some(pc) = plane_contact(x, r, *point, *normal) {
-                        let t = Touch::at(w, world(&pc, Vec3::ZERO), &[]);
+                    if let Some(pc) = plane_contact(x, r_seek, *point, *normal) {
+                        let t = Touch::at(w, world(&real(&pc), Vec3::ZERO), &[]);
                         self.one(s, i, t, slots, &mut out);
                     }
                 }
                 WallGeom::Cylinder(cyl) => {
                     scr.analytic.clear();
-                    cyl.at(self.time).contacts(x, r, &mut scr.analytic);
+                    cyl.at(self.time).contacts(x, r_seek, &mut scr.analytic);
                     for pc in &scr.analytic {
+                        let pc = &real(pc);
                         let spin = cyl.velocity_at(x + (r - pc.overlap) * pc.normal);
                         let t = Touch::at(w, world(pc, spin), &[]);
                         self.one(s, i, t, slots, &mut out);
@@ -287,7 +295,7 @@ impl WallPass<'_> {
                 WallGeom::Mesh { mesh, topo } => {
                     let cand = near.triangles(e);
                     scr.mesh.clear();
-                    sphere_mesh_contacts(x, r, mesh, topo, cand, &mut scr.mesh);
+                    sphere_mesh_contacts(x, r_seek, mesh, topo, cand, &mut scr.mesh);
                     for mc in &scr.mesh {
                         scr.nbrs.clear();
                         for v in mesh.triangles[mc.triangle as usize] {
@@ -296,7 +304,7 @@ impl WallPass<'_> {
                         let own = AnalyticContact {
                             feature: mc.triangle,
                             normal: -mc.normal,
-                            overlap: mc.overlap,
+                            overlap: mc.overlap - reach,
                         };
                         let t = Touch::at(w, world(&own, Vec3::ZERO), &scr.nbrs);
                         self.one(s, i, t, slots, &mut out);
@@ -340,6 +348,10 @@ impl WallPass<'_> {
                 new = false;
             }
         }
+        // apart (sought out to a bond's reach), only a bonded contact acts
+        if pc.overlap <= 0.0 && !idx.is_some_and(|k| slots[k].state.bonded) {
+            return;
+        }
         let k = idx.unwrap_or_else(|| {
             slots.push(WallSlot {
                 wall,
@@ -362,6 +374,11 @@ impl WallPass<'_> {
         let pair = wall_contact(s, i, &wc, dt);
         let law = self.eval.laws.get(s.material[i], self.wall_material[w]);
         let g = evaluate_wall(&pair, law, &mut slots[k].state, new, dt, correct);
+        if pc.overlap <= 0.0 && !slots[k].state.bonded {
+            // the bond broke: the contact ends with no force
+            slots.remove(k);
+            return;
+        }
         out.acc.force += g.force;
         out.acc.torque += g.torque;
         out.acc.impulse += g.impulse;

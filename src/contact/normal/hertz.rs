@@ -21,7 +21,7 @@ impl Hertz {
     /// use mixdem::contact::normal::Hertz;
     /// use mixdem::contact::{Kinematics, PairGeometry};
     /// use mixdem::math::Vec3;
-    /// let g = PairGeometry { r_eff: 0.01, m_eff: 1.0, i_roll: 0.0 };
+    /// let g = PairGeometry { r_eff: 0.01, m_eff: 1.0, i_roll: 0.0, radii: (0.02, 0.02) };
     /// let k = Kinematics { overlap: 1e-4, overlap_rate: 0.0, normal: Vec3::Z, v_t: Vec3::ZERO,
     ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed_sq: 0.0 };
     /// // 4/3 · 1e9 · 0.1 · 1e-6 = 133.33 N

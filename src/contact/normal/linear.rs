@@ -27,7 +27,7 @@ impl LinearSpringDashpot {
     /// use mixdem::contact::{Kinematics, PairGeometry};
     /// use mixdem::math::Vec3;
     /// let law = LinearSpringDashpot { k: 1e4, zeta: 0.0 };
-    /// let g = PairGeometry { r_eff: 0.005, m_eff: 1e-3, i_roll: 0.0 };
+    /// let g = PairGeometry { r_eff: 0.005, m_eff: 1e-3, i_roll: 0.0, radii: (0.01, 0.01) };
     /// let k = Kinematics { overlap: 1e-4, overlap_rate: 0.0, normal: Vec3::Z, v_t: Vec3::ZERO,
     ///     dxi_t: Vec3::ZERO, w_rel: Vec3::ZERO, dtheta: Vec3::ZERO, grain_speed_sq: 0.0 };
     /// assert!((law.force(&g, &k).total() - 1.0).abs() < 1e-12); // 1e4 N/m × 1e-4 m

@@ -34,6 +34,7 @@
 //! Each limit records its [`Driver`]: the scenario parameter that sets it, named in the
 //! messages that refuse a time step.
 
+use crate::contact::cohesion::{CohesionLaw, MIN_GAP_OVER_R};
 use crate::contact::normal::{NormalLaw, hertz};
 use crate::contact::rolling::RollingLaw;
 use crate::contact::tangential::TangentialLaw;
@@ -100,6 +101,11 @@ pub enum Driver {
         a: u16,
         /// Material id of the partner.
         b: u16,
+    },
+    /// A liquid bridge's lubrication dashpot 6πηR*²/S_min: the liquid's `viscosity_pa_s`.
+    Lubrication {
+        /// Material id of the grain.
+        a: u16,
     },
 }
 
@@ -176,6 +182,12 @@ impl Driver {
             Driver::TangentialDashpot => (
                 "contact.tangential.c".into(),
                 "lower the damping c: a dashpot c on a grain of mass m needs dt < 2m/(3.5 c)"
+                    .into(),
+            ),
+            Driver::Lubrication { a } => (
+                format!("materials[{a}].viscosity_pa_s"),
+                "lower the viscosity: the lubrication force at the smallest gap (1% of R*) is \
+                 a dashpot 6πηR*/0.01, which needs dt < 2m/c"
                     .into(),
             ),
             Driver::Rolling { a, b } => (
@@ -334,7 +346,7 @@ pub fn limits(model: &Model, laws: &PairTable) -> Limits {
 /// geometry `geo` at the expected speed `v`.
 fn pair_limits(lim: &mut Limits, laws: &PairTable, (a, b): (u16, u16), geo: &PairGeometry, v: f64) {
     let law = laws.get(a, b);
-    let k_n = law.normal.max_stiffness(geo, v);
+    let k_n = law.normal.max_stiffness(geo, v) + adhesive_stiffness(&law.cohesion, geo, v);
     let tc = match law.normal {
         NormalLaw::Hertz(h) => hertz::contact_time(h.e_star, geo, v),
         NormalLaw::HertzMindlin(h) => hertz::contact_time(h.e_star, geo, v),
@@ -367,6 +379,13 @@ fn pair_limits(lim: &mut Limits, laws: &PairTable, (a, b): (u16, u16), geo: &Pai
         spring_by
     };
     bound(damped_bound(omega2, b_n), normal_by);
+    // a bridge's lubrication: a dashpot at the smallest gap
+    if let CohesionLaw::Bridge(l) = law.cohesion
+        && l.viscosity > 0.0
+    {
+        let c = 6.0 * std::f64::consts::PI * l.viscosity * geo.r_eff / MIN_GAP_OVER_R;
+        bound(damped_bound(omega2, b_n + c / m), Driver::Lubrication { a });
+    }
     // tangential, on m/3.5: the same ζ as the normal law, or the generalized law's c
     let d = hertz_like_overlap(&law.normal, geo, v);
     let zeta_n = law.normal.damping_ratio();
@@ -404,6 +423,22 @@ fn pair_limits(lim: &mut Limits, laws: &PairTable, (a, b): (u16, u16), geo: &Pai
     }
 }
 
+/// What a cohesion law adds to the normal stiffness (N/m): JKR's stiffness above Hertz's at
+/// the Hertz impact's largest overlap (the neck widens the contact). The other laws add
+/// none: DMT's pull is constant in contact, SJKR's −k A and a bridge's pull soften the
+/// contact (a negative stiffness lowers ω), and the explicit step is bounded by the
+/// stiffest contact.
+fn adhesive_stiffness(law: &CohesionLaw, geo: &PairGeometry, v: f64) -> f64 {
+    match law {
+        CohesionLaw::Jkr(j) => {
+            let d = hertz::max_overlap(j.e_star, geo, v);
+            let hertz = 2.0 * j.e_star * (geo.r_eff * d).sqrt();
+            (j.stiffness(geo.r_eff, d) - hertz).max(0.0)
+        }
+        _ => 0.0,
+    }
+}
+
 /// The largest normal overlap of a head-on impact at `v` (m): the Hertz one, else 1% of
 /// R* (the scale at which the tangential stiffness of the other laws is taken).
 fn hertz_like_overlap(law: &NormalLaw, geo: &PairGeometry, v: f64) -> f64 {
@@ -434,6 +469,7 @@ impl std::fmt::Display for Driver {
             Driver::TangentialSpring { .. } => write!(f, "the tangential contact spring"),
             Driver::TangentialDashpot => write!(f, "the tangential dashpot"),
             Driver::Rolling { .. } => write!(f, "the rolling spring-dashpot"),
+            Driver::Lubrication { .. } => write!(f, "the liquid bridges' lubrication"),
         }
     }
 }

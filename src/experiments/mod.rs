@@ -6,6 +6,7 @@ pub mod accuracy;
 pub mod build;
 pub mod cases;
 pub mod chung_ooi;
+pub mod cohesion;
 pub mod drum;
 pub mod gas;
 pub mod repose;

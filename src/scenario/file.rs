@@ -18,7 +18,9 @@ pub use super::file_grains::{
     Arrangement, BoxRegionSpec, CylinderRegionSpec, ExplicitGrainSpec, FractionBasis,
     GrainSourceSpec, RegionSpec, SizeSpec,
 };
-pub use super::file_laws::{FrictionSpec, NormalLawSpec, RollingLawSpec, TangentialLawSpec};
+pub use super::file_laws::{
+    CohesionSpec, FrictionSpec, NormalLawSpec, RollingLawSpec, TangentialLawSpec,
+};
 pub use super::file_measures::MeasuresSpec;
 pub use super::file_walls::{
     BoxWallSpec, CylinderWallSpec, GenerateSpec, MeshWallSpec, MotionSpec, OscillationMotionSpec,
@@ -104,6 +106,32 @@ pub struct MaterialSpec {
     /// Rolling friction coefficient μ_r (dimensionless), ≥ 0. Default 0.
     #[serde(default)]
     pub mu_rolling: f64,
+    /// Work of adhesion w (J/m²) of this material on a like one, for the `jkr` and `dmt`
+    /// cohesion laws: the energy to separate a unit area of contact, w = 2γ_s for like
+    /// solids of surface energy γ_s (not γ_s itself), ≥ 0. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work_of_adhesion_j_m2: Option<f64>,
+    /// Cohesion energy density k (J/m³) of the `sjkr` law (LIGGGHTS' `cohesionEnergyDensity`),
+    /// ≥ 0. Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion_energy_density_j_m3: Option<f64>,
+    /// Surface tension γ (N/m) of the liquid on this material, `liquid_bridge`, ≥ 0.
+    /// Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_tension_n_m: Option<f64>,
+    /// Contact angle θ (degrees) of the liquid on this material, `liquid_bridge`, in
+    /// [0, 90). Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle_deg: Option<f64>,
+    /// Viscosity η (Pa s) of the liquid, for the bridges' lubrication force, ≥ 0. Default 0
+    /// (no lubrication).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_pa_s: Option<f64>,
+    /// Liquid content of this material's grains, `liquid_bridge`: liquid volume over grain
+    /// volume, in [0, 1). A bridge holds 5% of its two grains' liquid (LIGGGHTS' easo
+    /// model). Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub liquid_fraction: Option<f64>,
 }
 
 /// Override of the coefficients of one pair of materials; each coefficient is optional and
@@ -125,6 +153,26 @@ pub struct PairSpec {
     /// Rolling friction μ_r of the pair, ≥ 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu_rolling: Option<f64>,
+    /// Work of adhesion w (J/m²) of the pair, for the `jkr` and `dmt`
+    /// cohesion laws: the energy to separate a unit area of contact, w = 2γ_s for like
+    /// solids of surface energy γ_s (not γ_s itself), ≥ 0. Default: the mix of the two materials'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work_of_adhesion_j_m2: Option<f64>,
+    /// Cohesion energy density k (J/m³) of the `sjkr` law (LIGGGHTS' `cohesionEnergyDensity`),
+    /// ≥ 0. Default: the mix of the two materials'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion_energy_density_j_m3: Option<f64>,
+    /// Surface tension γ (N/m) of the liquid on the pair, `liquid_bridge`, ≥ 0.
+    /// Default: the mix of the two materials'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_tension_n_m: Option<f64>,
+    /// Contact angle θ (degrees) of the liquid on the pair, `liquid_bridge`, in
+    /// [0, 90). Default: the mix of the two materials'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle_deg: Option<f64>,
+    /// Viscosity η (Pa s) of the liquid, for the bridges' lubrication force, ≥ 0. Default: the mix.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_pa_s: Option<f64>,
 }
 
 /// Contact laws used for every grain–grain and grain–wall contact.
@@ -148,6 +196,10 @@ pub struct ContactSpec {
     /// damping is chosen so the requested restitution is what comes out). Default true.
     #[serde(default = "yes")]
     pub clamp_attractive: bool,
+    /// Cohesion added to every contact, with each pair's coefficients from the materials
+    /// (or `pairs`). Default `{"law": "none"}`.
+    #[serde(default)]
+    pub cohesion: CohesionSpec,
 }
 
 impl Default for ContactSpec {
@@ -158,6 +210,7 @@ impl Default for ContactSpec {
             friction: FrictionSpec::default(),
             rolling: RollingLawSpec::default(),
             clamp_attractive: true,
+            cohesion: CohesionSpec::default(),
         }
     }
 }

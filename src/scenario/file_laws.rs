@@ -136,3 +136,30 @@ fn default_epsilon() -> f64 {
 fn default_rolling_damping() -> f64 {
     0.3
 }
+
+/// Cohesion law, selected by `law`, with each material pair's coefficients from the
+/// materials (or `pairs`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CohesionSpec {
+    /// No cohesion (the default).
+    #[default]
+    None,
+    /// JKR (Johnson, Kendall & Roberts 1971) with the hysteresis of contact: no pull before
+    /// the grains touch, a neck that holds them down to δ_c = −(3/4)(π²w²R*/E*²)^{1/3};
+    /// pull-off force (3/2)π w R*. Needs `work_of_adhesion_j_m2`.
+    Jkr {},
+    /// DMT: the Hertz force less 2π w R* in contact. Needs `work_of_adhesion_j_m2`.
+    Dmt {},
+    /// LIGGGHTS' simplified JKR: −k × the contact-circle area in contact. Needs
+    /// `cohesion_energy_density_j_m3`.
+    Sjkr {},
+    /// Capillary liquid bridges (Willett et al. 2000), formed on contact, ruptured at
+    /// (1 + θ/2)V^{1/3} (Lian et al. 1993), with a lubrication force where the liquid has a
+    /// viscosity. Needs `surface_tension_n_m` and `liquid_fraction` (or `bridge_volume_m3`).
+    LiquidBridge {
+        /// Every bridge's volume (m³), > 0, instead of 5% of its two grains' liquid.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bridge_volume_m3: Option<f64>,
+    },
+}

@@ -22,6 +22,7 @@
 
 mod bodies;
 mod clumps;
+mod cohesion;
 mod draws;
 pub mod file;
 pub mod file_bodies;

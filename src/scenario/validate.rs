@@ -171,7 +171,9 @@ pub(crate) fn build(file: &ScenarioFile, origin: &Path) -> Result<Model> {
     }
     let materials = materials(&cx, &file.materials)?;
     let pairs = pairs(&cx, &materials, &file.pairs)?;
-    let laws = laws::laws(&cx, &file.contact)?;
+    let mut laws = laws::laws(&cx, &file.contact)?;
+    laws.cohesion =
+        super::cohesion::build(&cx, &file.contact.cohesion, &file.materials, &file.pairs)?;
     let names: Vec<&str> = file.species.iter().map(String::as_str).collect();
     if names.is_empty() {
         return Err(cx.invalid(

@@ -149,3 +149,86 @@ pub fn jkr_threshold(w: f64, wall: bool, backend: BackendKind, (lo, hi): (f64, f
     }
     (lo * hi).sqrt()
 }
+
+/// Density of the grains driven at a constant speed (kg/m³): a contact force of 1 N
+/// changes a 1 mm grain's speed by 2.4e-10 m/s per second, so the grains move as their
+/// initial velocities say (displacement control).
+pub const HEAVY: f64 = 1e12;
+
+/// Two grains of radius [`R`] and density [`HEAVY`] on the x axis, starting at overlap
+/// `overlap` (m, < 0 apart) and separating at relative speed `v` (m/s, < 0: approaching),
+/// with the cohesion `cohesion` on elastic Hertz contacts; each step's overlap (m) and
+/// the normal force on grain 0 (N, > 0 repulsive), for `steps` steps of `dt`.
+pub fn driven_pair(
+    cohesion: Cohesion,
+    overlap: f64,
+    v: f64,
+    dt: f64,
+    steps: usize,
+    backend: BackendKind,
+) -> Vec<(f64, f64)> {
+    let mut mat = soft();
+    mat.density_kg_m3 = HEAVY;
+    let laws = ContactLaws {
+        cohesion,
+        ..cohesive_laws(CohesionLawKind::None, CohesionCoefficients::default(), 1)
+    };
+    let half = 0.5 * (2.0 * R - overlap);
+    let mut g = GrainSet::default();
+    g.push(
+        R,
+        0,
+        0,
+        Vec3::new(-half, 0.0, 0.0),
+        Vec3::new(-0.5 * v, 0.0, 0.0),
+    );
+    g.push(
+        R,
+        0,
+        0,
+        Vec3::new(half, 0.0, 0.0),
+        Vec3::new(0.5 * v, 0.0, 0.0),
+    );
+    let m = model(vec![mat], laws, g, vec![], Vec3::ZERO);
+    let mut s = sim(&m, backend, dt, Some(1), None);
+    let mut out = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        s.step();
+        let d = 2.0 * R - (s.state.x[1].x - s.state.x[0].x);
+        // the force on grain 0 points to −x when repulsive
+        out.push((d, -s.state.f[0].x));
+    }
+    out
+}
+
+/// The cohesion of a JKR pair of work of adhesion `w` (J/m²), one material.
+pub fn jkr_cohesion(w: f64) -> Cohesion {
+    cohesive_laws(
+        CohesionLawKind::Jkr,
+        CohesionCoefficients {
+            work_of_adhesion_j_m2: w,
+            ..Default::default()
+        },
+        1,
+    )
+    .cohesion
+}
+
+/// The cohesion of liquid bridges of volume `volume` (m³) of water (γ = 0.072 N/m, θ =
+/// 20°) of viscosity `viscosity` (Pa s), one material.
+pub fn bridge_cohesion(volume: f64, viscosity: f64) -> Cohesion {
+    Cohesion {
+        bridge_volume_m3: Some(volume),
+        ..cohesive_laws(
+            CohesionLawKind::LiquidBridge,
+            CohesionCoefficients {
+                surface_tension_n_m: 0.072,
+                contact_angle_rad: 20f64.to_radians(),
+                viscosity_pa_s: viscosity,
+                ..Default::default()
+            },
+            1,
+        )
+        .cohesion
+    }
+}

@@ -257,3 +257,66 @@ fn the_energy_books_close_with_every_cohesion_law() {
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
+
+/// A cohesive run resumed from a checkpoint writes the same tables to the bit: the bonds
+/// (a JKR neck, a liquid bridge held apart) are contact history, kept in the checkpoint.
+#[test]
+fn cohesive_runs_resume_bit_identically() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenarios/cohesion/small_drum.json");
+    let text = std::fs::read_to_string(&src).unwrap();
+    let tmp = std::env::temp_dir().join(format!("mixdem-cohesion-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mixdem = || std::process::Command::new(env!("CARGO_BIN_EXE_mixdem"));
+    for law in ["jkr", "liquid_bridge"] {
+        let scenario = tmp.join(format!("{law}.json"));
+        let text = text.replace(
+            r#""cohesion": {"law": "jkr"}"#,
+            &format!(r#""cohesion": {{"law": "{law}"}}"#),
+        );
+        std::fs::write(&scenario, text).unwrap();
+        let dir = tmp.join(law);
+        let o = mixdem()
+            .args([
+                "run",
+                scenario.to_str().unwrap(),
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .args(["--checkpoint-every", "0.25", "--threads", "2"])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{law}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let again = tmp.join(format!("{law}-again"));
+        std::fs::create_dir_all(&again).unwrap();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, again.join(p.file_name().unwrap())).unwrap();
+            }
+        }
+        let o = mixdem()
+            .arg("resume")
+            .arg(&again)
+            .args(["--threads", "1"])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{law}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for t in ["energy.csv", "walls.csv", "summary.csv"] {
+            let (a, b) = (
+                std::fs::read(dir.join(t)).unwrap(),
+                std::fs::read(again.join(t)).unwrap(),
+            );
+            assert!(a == b, "{law}: {t} differs after the resume");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+}

@@ -6,7 +6,9 @@
 //!
 //! The law returns the −2π w R* on top of the normal law; the pull-off force is 2π w R*,
 //! reached at δ = 0 where the contact ends. Without a neck there is no hysteresis and no
-//! range beyond contact. The Coulomb limit sees the net normal force.
+//! range beyond contact. The Coulomb limit sees the net force plus the pull, the Hertz
+//! force that presses the surfaces together (DMT's counterpart of Thornton & Yin's rule
+//! for JKR).
 
 use crate::contact::PairGeometry;
 
@@ -35,9 +37,11 @@ impl Dmt {
         if overlap <= 0.0 {
             return Cohesion::default();
         }
+        let pull = 2.0 * std::f64::consts::PI * self.w * g.r_eff;
         Cohesion {
-            adhesive: -2.0 * std::f64::consts::PI * self.w * g.r_eff,
-            ..Default::default()
+            adhesive: -pull,
+            viscous: 0.0,
+            friction_offset: pull,
         }
     }
 }

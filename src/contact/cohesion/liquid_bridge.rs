@@ -20,7 +20,8 @@
 //! F_visc = 6π η R*² δ̇ / max(S, S_min)  (N, against the relative normal motion; η the
 //! viscosity in Pa s), capped at the gap S_min = 0.01 R* (surface roughness; LIGGGHTS' easo
 //! model cuts at the same 1% of the radius), acting while the bridge stands. The Coulomb
-//! limit sees the net normal force.
+//! limit sees the net force plus the capillary pull, which presses the grains together
+//! (LIGGGHTS' easo model with its default `tangential_reduce off`).
 
 use crate::contact::{ContactState, PairGeometry};
 
@@ -127,10 +128,11 @@ impl LiquidBridge {
         } else {
             0.0
         };
+        let capillary = self.capillary(g.r_eff, v, gap);
         Cohesion {
-            adhesive: self.capillary(g.r_eff, v, gap),
+            adhesive: capillary,
             viscous,
-            friction_offset: 0.0,
+            friction_offset: -capillary,
         }
     }
 }

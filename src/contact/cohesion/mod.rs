@@ -21,13 +21,19 @@ pub use sjkr::{Sjkr, contact_area};
 use super::{ContactState, PairGeometry};
 
 /// What a cohesion law adds to a contact.
+///
+/// The tangential Coulomb limit (and the rolling one) takes μ |F_n + offset|, the total
+/// normal load with the adhesion as each law's source counts it: JKR 2F_c (Thornton & Yin
+/// 1991), DMT its pull 2π w R* and a bridge its capillary pull (both then see the force
+/// pressing the surfaces together, as LIGGGHTS' easo bridge does by default), SJKR none
+/// (LIGGGHTS 3.8's `sjkr` hands F_n − k A to its tangential model).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Cohesion {
     /// Adhesive force (N), < 0 attractive, added to the normal force.
     pub adhesive: f64,
     /// Viscous force of the law (N), > 0 while the grains approach.
     pub viscous: f64,
-    /// Added to the net normal force for the Coulomb limit (N): JKR's 2F_c.
+    /// Added to the net normal force for the Coulomb limit (N).
     pub friction_offset: f64,
 }
 
@@ -84,6 +90,85 @@ impl CohesionLaw {
                     .max(l.bridge_volume((r_max, f64::INFINITY))),
             ),
             _ => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::normal::{Hertz, NormalLaw};
+    use crate::contact::rolling::RollingLaw;
+    use crate::contact::tangential::{Coulomb, LinearSpring, TangentialLaw};
+    use crate::contact::{Kinematics, PairLaw};
+    use crate::math::Vec3;
+    use crate::model::FrictionMode;
+
+    fn law(cohesion: CohesionLaw) -> PairLaw {
+        PairLaw {
+            normal: NormalLaw::Hertz(Hertz { e_star: 1e7 }),
+            tangential: TangentialLaw::Spring(LinearSpring { k: 1e6, zeta: 0.0 }),
+            rolling: RollingLaw::None,
+            friction: Coulomb::new(0.5, 0.5, &FrictionMode::SlipSpeed { epsilon_m_s: 1e-4 }),
+            clamp: true,
+            cohesion,
+        }
+    }
+
+    fn sliding(overlap: f64) -> Kinematics {
+        Kinematics {
+            overlap,
+            overlap_rate: 0.0,
+            normal: Vec3::Z,
+            v_t: Vec3::new(0.1, 0.0, 0.0),
+            dxi_t: Vec3::new(1e-3, 0.0, 0.0),
+            w_rel: Vec3::ZERO,
+            dtheta: Vec3::ZERO,
+            grain_speed_sq: 0.01,
+        }
+    }
+
+    /// A sliding contact's friction is μ |F_n + offset| with each law's offset (the module
+    /// doc), and the normal force is the normal law's plus the cohesion.
+    #[test]
+    fn the_coulomb_limit_sees_the_total_normal_load_with_the_adhesion() {
+        let g = PairGeometry {
+            r_eff: 1e-3,
+            m_eff: 1e-5,
+            i_roll: 0.0,
+            radii: (2e-3, 2e-3),
+        };
+        let d = 1e-5;
+        let hertz = 4.0 / 3.0 * 1e7 * (1e-3 * d as f64).sqrt() * d;
+        let pi = std::f64::consts::PI;
+        let jkr = Jkr {
+            w: 0.05,
+            e_star: 1e7,
+        };
+        let f_c = jkr.scales(1e-3).f_c;
+        let bridge = LiquidBridge::new(0.072, 0.0, BridgeVolume::Fixed(1e-11), 0.0);
+        let cases = [
+            (CohesionLaw::None, 0.0),
+            (CohesionLaw::Dmt(Dmt { w: 0.05 }), 2.0 * pi * 0.05 * 1e-3),
+            (CohesionLaw::Sjkr(Sjkr { k: 1e5 }), 0.0),
+            (CohesionLaw::Jkr(jkr), 2.0 * f_c),
+            (CohesionLaw::Bridge(bridge), 2.0 * pi * 2e-3 * 0.072),
+        ];
+        for (c, offset) in cases {
+            let mut s = crate::contact::ContactState::default();
+            let out = law(c).evaluate(&g, &sliding(d), &mut s);
+            let adhesive = c.force(&g, d, 0.0, &mut Default::default()).adhesive;
+            assert!(
+                (out.fn_n - (hertz + adhesive)).abs() < 1e-12 * hertz,
+                "{c:?}"
+            );
+            let load = (out.fn_n + offset).abs();
+            assert!(
+                (out.ft.length() - 0.5 * load).abs() < 1e-12 * load,
+                "{c:?}: {} against {}",
+                out.ft.length(),
+                0.5 * load
+            );
         }
     }
 }

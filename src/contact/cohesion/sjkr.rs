@@ -8,7 +8,8 @@
 //! A = (π/4)[(R_i+R_j)² − r²][r² − (R_i−R_j)²]/r², and against a wall A = π[R² − (R−δ)²].
 //! LIGGGHTS multiplies a mesh wall's area by the share of the contact its triangle takes
 //! (`area_ratio`); a mesh contact here is one contact, so its area is the plane's. The
-//! Coulomb limit sees the net normal force, as LIGGGHTS' tangential models do by default.
+//! Coulomb limit sees the net normal force F_n − k A, as LIGGGHTS 3.8's `sjkr` gives its
+//! tangential model.
 
 use crate::contact::PairGeometry;
 

@@ -131,8 +131,8 @@ fn data_file(model: &Model, lo: [f64; 3], hi: [f64; 3]) -> String {
 ///
 /// Refused (with the field or wall named): normal laws other than Hertz/Hertz–Mindlin,
 /// tangential laws other than Mindlin/none, planes that are not axis-aligned, cylinders
-/// whose axis is not +z, rotation-locked grains, clumps, and pairs whose damping LIGGGHTS's
-/// β cannot reach.
+/// whose axis is not +z, rotation-locked grains, clumps, cohesion other than SJKR, and pairs
+/// whose damping LIGGGHTS's β cannot reach.
 pub fn export_liggghts(
     model: &Model,
     dt_s: f64,
@@ -263,6 +263,23 @@ pub fn export_liggghts(
                 matrix(n_types, &pairs, |_| eta)
             );
         }
+    }
+    if lw.sjkr {
+        let c = &model.laws.cohesion;
+        let mut m = format!("{n_types}");
+        for a in 0..n_types {
+            for b in 0..n_types {
+                let _ = write!(
+                    m,
+                    " {:e}",
+                    c.pairs[a * n_types + b].cohesion_energy_density_j_m3
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "fix m7 all property/global cohesionEnergyDensity peratomtypepair {m}"
+        );
     }
     let _ = writeln!(
         s,

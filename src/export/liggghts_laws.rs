@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use super::ExportError;
 use crate::contact::damping::{Shape, zeta_for};
-use crate::model::{Model, NormalLawKind, RollingLawKind, TangentialLawKind};
+use crate::model::{CohesionLawKind, Model, NormalLawKind, RollingLawKind, TangentialLawKind};
 
 /// How one material pair was written.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,6 +33,8 @@ pub(crate) struct Laws {
     pub shape_damped: bool,
     pub frictionless: bool,
     pub rolling: Option<(&'static str, Option<f64>)>,
+    /// SJKR cohesion is exported (`cohesion sjkr` with `cohesionEnergyDensity`).
+    pub sjkr: bool,
 }
 
 pub(crate) fn laws(model: &Model, notes: &mut Vec<String>) -> Result<Laws, ExportError> {
@@ -88,7 +90,40 @@ pub(crate) fn laws(model: &Model, notes: &mut Vec<String>) -> Result<Laws, Expor
                 .into(),
         );
     }
+    let sjkr = match model.laws.cohesion.law {
+        CohesionLawKind::None => false,
+        CohesionLawKind::Sjkr => {
+            notes.push(
+                "cohesion sjkr: F = −k A, A the contact circle (LIGGGHTS scales a mesh wall's by the \
+                 share of the contact its triangle takes, mixdem takes the plane's); the tangential model \
+                 sees F_n − k A in both"
+                    .into(),
+            );
+            true
+        }
+        other => {
+            return Err(ExportError::UnsupportedLaw {
+                field: "contact.cohesion.law",
+                found: other.name().into(),
+                fix: match other {
+                    CohesionLawKind::LiquidBridge => {
+                        "LIGGGHTS 3.8's liquid bridges (easo, washino) take Soulié's or Rabinovich's capillary \
+                         force and move liquid between grains as bridges break; mixdem's bridge is Willett's \
+                         with the liquid kept on its grain, which no LIGGGHTS model expresses: compare with \
+                         sjkr, or run the bridge in mixdem alone"
+                    }
+                    _ => {
+                        "LIGGGHTS 3.8 has no JKR or DMT cohesion (only sjkr, sjkr2 and the liquid bridges); \
+                         export with cohesion sjkr"
+                    }
+                },
+            });
+        }
+    };
     let mut gran = String::from("model hertz tangential history");
+    if sjkr {
+        gran.push_str(" cohesion sjkr");
+    }
     if let Some((name, _)) = rolling {
         let _ = write!(gran, " rolling_friction {name}");
     }
@@ -103,6 +138,7 @@ pub(crate) fn laws(model: &Model, notes: &mut Vec<String>) -> Result<Laws, Expor
         shape_damped,
         frictionless,
         rolling,
+        sjkr,
     })
 }
 

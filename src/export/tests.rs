@@ -452,3 +452,57 @@ fn gates_removed_walls_and_the_sink() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// SJKR is written as LIGGGHTS' `cohesion sjkr` with its energy density per type pair, in
+/// the pair style and every wall fix; JKR, DMT and liquid bridges are refused with the
+/// reason (no LIGGGHTS 3.8 model expresses them).
+#[test]
+fn sjkr_is_exported_and_the_other_cohesion_laws_are_refused() {
+    use crate::model::{Cohesion, CohesionCoefficients, CohesionLawKind};
+    let dir = scratch("sjkr");
+    let mut m = box_model(2, 1, 0.01);
+    let n = m.materials.len();
+    let pairs: Vec<CohesionCoefficients> = (0..n * n)
+        .map(|k| CohesionCoefficients {
+            cohesion_energy_density_j_m3: 1e4 * (1 + k) as f64,
+            ..Default::default()
+        })
+        .collect();
+    m.laws.cohesion = Cohesion {
+        law: CohesionLawKind::Sjkr,
+        pairs,
+        liquid_fraction: vec![0.0; n],
+        bridge_volume_m3: None,
+    };
+    let r = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap();
+    let input = read(&r.input);
+    assert!(
+        input.contains(
+            "fix m7 all property/global cohesionEnergyDensity peratomtypepair 2 1e4 2e4 3e4 4e4\n"
+        ),
+        "{input}"
+    );
+    assert!(input.contains("pair_style gran model hertz tangential history cohesion sjkr"));
+    for l in input.lines().filter(|l| l.contains("wall/gran")) {
+        assert!(l.contains("cohesion sjkr"), "{l}");
+    }
+    for law in [
+        CohesionLawKind::Jkr,
+        CohesionLawKind::Dmt,
+        CohesionLawKind::LiquidBridge,
+    ] {
+        let mut m = m.clone();
+        m.laws.cohesion.law = law;
+        let e = export_liggghts(&m, 1e-5, 10, 5, &dir).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                ExportError::UnsupportedLaw {
+                    field: "contact.cohesion.law",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}

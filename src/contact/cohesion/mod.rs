@@ -24,9 +24,9 @@ use super::{ContactState, PairGeometry};
 ///
 /// The tangential Coulomb limit (and the rolling one) takes μ |F_n + offset|, the total
 /// normal load with the adhesion as each law's source counts it: JKR 2F_c (Thornton & Yin
-/// 1991), DMT its pull 2π w R* and a bridge its capillary pull (both then see the force
-/// pressing the surfaces together, as LIGGGHTS' easo bridge does by default), SJKR none
-/// (LIGGGHTS 3.8's `sjkr` hands F_n − k A to its tangential model).
+/// 1991); DMT, SJKR and a bridge their pull, so that the limit sees the force pressing the
+/// surfaces together (LIGGGHTS 3.8's default for its cohesion models, `tangential_reduce
+/// off`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Cohesion {
     /// Adhesive force (N), < 0 attractive, added to the normal force.
@@ -150,7 +150,10 @@ mod tests {
         let cases = [
             (CohesionLaw::None, 0.0),
             (CohesionLaw::Dmt(Dmt { w: 0.05 }), 2.0 * pi * 0.05 * 1e-3),
-            (CohesionLaw::Sjkr(Sjkr { k: 1e5 }), 0.0),
+            (
+                CohesionLaw::Sjkr(Sjkr { k: 1e5 }),
+                1e5 * contact_area((2e-3, 2e-3), 1e-5),
+            ),
             (CohesionLaw::Jkr(jkr), 2.0 * f_c),
             (CohesionLaw::Bridge(bridge), 2.0 * pi * 2e-3 * 0.072),
         ];

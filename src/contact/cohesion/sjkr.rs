@@ -8,8 +8,10 @@
 //! A = (π/4)[(R_i+R_j)² − r²][r² − (R_i−R_j)²]/r², and against a wall A = π[R² − (R−δ)²].
 //! LIGGGHTS multiplies a mesh wall's area by the share of the contact its triangle takes
 //! (`area_ratio`); a mesh contact here is one contact, so its area is the plane's. The
-//! Coulomb limit sees the net normal force F_n − k A, as LIGGGHTS 3.8's `sjkr` gives its
-//! tangential model.
+//! Coulomb limit sees the normal law's force alone, the net force plus k A, as LIGGGHTS
+//! 3.8 (its `tangential_reduce off` default) gives its tangential model: the tangential
+//! forces of a sliding pair agree with LIGGGHTS 3.8's to 16 digits
+//! (`compare/settle_sjkr/README.md`).
 
 use crate::contact::PairGeometry;
 
@@ -45,9 +47,11 @@ impl Sjkr {
         if overlap <= 0.0 {
             return Cohesion::default();
         }
+        let pull = self.k * contact_area(g.radii, overlap);
         Cohesion {
-            adhesive: -self.k * contact_area(g.radii, overlap),
-            ..Default::default()
+            adhesive: -pull,
+            viscous: 0.0,
+            friction_offset: pull,
         }
     }
 }

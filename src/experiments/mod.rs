@@ -7,6 +7,7 @@ pub mod build;
 pub mod cases;
 pub mod chung_ooi;
 pub mod cohesion;
+pub mod cohesive_bulk;
 pub mod drum;
 pub mod gas;
 pub mod repose;

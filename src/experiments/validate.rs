@@ -37,6 +37,10 @@
 //!   measured values (in flight: 2.4% at 1e-3, 4.2% at 1e-2, 16% at 0.1, 27% at 0.3, 37% at
 //!   0.6, 6.6% at 3).
 //!
+//! - cohesion (full suite only; `cohesive_bulk.rs`): the shipped cohesive drum's dynamic
+//!   angle rises by at least 2° from Bo = 0 to 1 and from 1 to 10; the shipped wet heap is
+//!   at least 3° steeper than the same heap dry (the scatter of one heap's angle, ±0.8°).
+//!
 //! - silo discharge (with `--silo` only: one run takes minutes; `silo.rs`): the paper's
 //!   silo at μ = 0.1 and D0 = 0.10, 0.12, 0.14 m against LIGGGHTS 3.8 on the same case,
 //!   each W within 5% and k (C = 0.58) within 0.1. The full sweeps are `compare/silo/`.
@@ -132,6 +136,7 @@ pub fn suite(
         if !quick {
             repose(b, &mut add);
             drum(b, &mut add);
+            cohesive(b, &mut add);
         }
     }
     out
@@ -492,6 +497,35 @@ fn drum(b: BackendKind, add: &mut impl FnMut(Check)) {
         Tolerance::AtLeast(0.9),
     ));
 }
+
+/// The cohesive drum's angle rises with the Bond number, and the wet heap is steeper
+/// than the dry one (see `cohesive_bulk.rs`).
+fn cohesive(b: BackendKind, add: &mut impl FnMut(Check)) {
+    use super::cohesive_bulk::{drum_angle, heap};
+    let angles = [0.0, 1.0, 10.0].map(|bo| drum_angle(bo, b));
+    for (k, (from, to)) in [(0, 1), (1, 10)].into_iter().enumerate() {
+        add(check(
+            &format!("cohesive drum Bo {from}->{to}"),
+            b,
+            "angle_rise_deg",
+            angles[k + 1] - angles[k],
+            0.0,
+            Tolerance::AtLeast(COHESIVE_DRUM_RISE_DEG),
+        ));
+    }
+    let (dry, wet) = (heap(false, b), heap(true, b));
+    add(check(
+        "heap dry->wet",
+        b,
+        "angle_rise_deg",
+        wet.angle_deg - dry.angle_deg,
+        0.0,
+        Tolerance::AtLeast(3.0),
+    ));
+}
+
+/// The least rise of the cohesive drum's angle between Bond numbers (degrees).
+const COHESIVE_DRUM_RISE_DEG: f64 = 2.0;
 
 /// The silo case (see `silo.rs`) on `backends`.
 pub fn silo_suite(backends: &[BackendKind], mut progress: impl FnMut(&Check)) -> Vec<Check> {

@@ -1,7 +1,7 @@
 //! Random valid scenarios from a seed: containers (none, planes, a box, a cylinder, generated
 //! meshes, a mesh far away), wall motions and removal, spheres and clumps in mixtures of
-//! sizes and species, every contact law, sinks and measures. Scenes stay small (≤ ~100
-//! grains) so a run of 50 steps takes a fraction of a second.
+//! sizes and species, every contact law (cohesion too), sinks and measures. Scenes stay
+//! small (≤ ~100 grains) so a run of 50 steps takes a fraction of a second.
 
 use serde_json::{Value, json};
 
@@ -539,6 +539,23 @@ pub fn scenario(seed: u64) -> String {
         let mu_s = g.f(0.0, 1.0);
         doc["pairs"] = json!([{"materials": [mats[0], mats[1]], "restitution": g.f(0.1, 1.0),
             "mu_static": mu_s, "mu_dynamic": mu_s * g.f(0.0, 1.0)}]);
+    }
+    // drawn last, so a seed's scene is the one it was, with cohesion on some
+    if g.chance(0.3) {
+        let law = g.pick(&["jkr", "dmt", "sjkr", "liquid_bridge"]);
+        doc["contact"]["cohesion"] = json!({"law": law});
+        for m in doc["materials"].as_array_mut().unwrap() {
+            match law {
+                "jkr" | "dmt" => m["work_of_adhesion_j_m2"] = json!(g.lf(1e-3, 1.0)),
+                "sjkr" => m["cohesion_energy_density_j_m3"] = json!(g.lf(1e2, 1e5)),
+                _ => {
+                    m["surface_tension_n_m"] = json!(g.f(0.01, 0.1));
+                    m["contact_angle_deg"] = json!(g.f(0.0, 60.0));
+                    m["liquid_fraction"] = json!(g.f(0.001, 0.05));
+                    m["viscosity_pa_s"] = json!(g.zero_or(1e-4, 1e-2));
+                }
+            }
+        }
     }
     serde_json::to_string_pretty(&doc).unwrap()
 }

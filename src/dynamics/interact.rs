@@ -160,7 +160,7 @@ pub fn grain_pair_for(
 /// [`grain_pair_for`] for grains whose centres are closer than the sum of their radii,
 /// `d` = x_j − x_i (a caller that has tested the distance already passes it on). None
 /// only for coincident centres (no normal).
-#[inline]
+#[inline(always)]
 pub fn grain_pair_close(
     s: &GrainState,
     i: usize,
@@ -218,8 +218,10 @@ pub fn grain_pair_close(
 }
 
 /// Evaluate a touching grain pair with its law and history (`new`: the contact started in
-/// this step); `correct`: apply the edge-impulse correction.
-#[inline]
+/// this step); `correct`: apply the edge-impulse correction. Always inlined: the engine's
+/// pair loop calls it from two places (touching pairs, bonded pairs apart), and a call
+/// would cost the touching pairs ~5% of a step.
+#[inline(always)]
 pub fn evaluate_pair(
     c: &GrainPair,
     law: &PairLaw,

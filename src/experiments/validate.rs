@@ -514,6 +514,31 @@ fn cohesive(b: BackendKind, add: &mut impl FnMut(Check)) {
         ));
     }
     let (dry, wet) = (heap(false, b), heap(true, b));
+    for (name, h) in [("heap dry", &dry), ("heap wet", &wet)] {
+        // a heap formed (its angle, for the record) and at rest when measured
+        add(check(
+            name,
+            b,
+            "angle_deg",
+            h.angle_deg,
+            0.0,
+            Tolerance::Positive,
+        ));
+        let rest = Tolerance::AtMost(super::repose::REST_KE_PER_GRAIN_J);
+        add(check(
+            name,
+            b,
+            "ke_per_grain_J",
+            h.ke_per_grain_j,
+            0.0,
+            rest,
+        ));
+    }
+    for (k, a) in angles.iter().enumerate() {
+        let bo = [0, 1, 10][k];
+        let case = format!("cohesive drum Bo {bo}");
+        add(check(&case, b, "angle_deg", *a, 0.0, Tolerance::Positive));
+    }
     add(check(
         "heap dry->wet",
         b,

@@ -330,10 +330,14 @@ fn go(model: &Model, opts: &RunOptions, start: Option<Checkpoint>) -> Result<Run
             if sink_every.is_some_and(|k| n % k == 0) {
                 sink(&mut sim.state);
             }
-            // the energy may rise by what the walls' work put in (the ledger's)
-            let work: f64 = sim.backend.ledger().walls.iter().map(|l| l.work()).sum();
+            // the energy may rise by what the walls' work put in (the ledger's), and by what
+            // cohesive forces gave the grains as they pulled them together (the ledger's
+            // adhesion column when it is negative: stored adhesion energy released)
+            let ledger = sim.backend.ledger();
+            let work: f64 = ledger.walls.iter().map(|l| l.work()).sum();
+            let released = -ledger.loss.joules()[4].min(0.0);
             let allowed = guard::EnergyWatch {
-                e0_j: watch.e0_j + work,
+                e0_j: watch.e0_j + work + released,
                 ..watch
             };
             if let Some(bad) = guard::check(

@@ -138,8 +138,8 @@ mod tests {
             i_roll: 0.0,
             radii: (2e-3, 2e-3),
         };
-        let d = 1e-5;
-        let hertz = 4.0 / 3.0 * 1e7 * (1e-3 * d as f64).sqrt() * d;
+        let d: f64 = 1e-5;
+        let hertz = 4.0 / 3.0 * 1e7 * (1e-3 * d).sqrt() * d;
         let pi = std::f64::consts::PI;
         let jkr = Jkr {
             w: 0.05,

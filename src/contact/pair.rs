@@ -48,6 +48,18 @@ impl PairLaw {
         if !self.cohesion.is_none() {
             return self.evaluate_cohesive(g, k, s);
         }
+        self.evaluate_dry(g, k, s)
+    }
+
+    /// [`Self::evaluate`] of a law without cohesion (its cohesion law is not looked at):
+    /// the engine's path for runs without any, so that their hot loop is the one it was.
+    #[inline(always)]
+    pub fn evaluate_dry(
+        &self,
+        g: &PairGeometry,
+        k: &Kinematics,
+        s: &mut ContactState,
+    ) -> ContactOutput {
         // the Hertzian scale, once, for the laws that use it
         let c = if self.normal.uses_scale() || self.tangential.uses_scale() {
             ContactScale::new(g, k.overlap)

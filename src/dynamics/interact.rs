@@ -230,19 +230,33 @@ pub fn evaluate_pair(
     dt: f64,
     correct: bool,
 ) -> PairForces {
+    evaluate_pair_with::<true>(c, law, state, new, dt, correct)
+}
+
+/// [`evaluate_pair`], with cohesion looked at only if `COHESION` (a run without any
+/// cohesion law takes `false`: the same results, and the loop it had before cohesion).
+#[inline(always)]
+pub fn evaluate_pair_with<const COHESION: bool>(
+    c: &GrainPair,
+    law: &PairLaw,
+    state: &mut ContactState,
+    new: bool,
+    dt: f64,
+    correct: bool,
+) -> PairForces {
     let mut geo = c.geo;
     if law.rolling.uses_inertia() {
         let (a, b) = c.roll_inertia;
         geo.i_roll = 1.0 / (1.0 / a + 1.0 / b);
     }
-    let (out, dj) = law_and_impulse(law, &geo, &c.kin, state, new, dt, correct);
+    let (out, dj) = law_and_impulse::<COHESION>(law, &geo, &c.kin, state, new, dt, correct);
     let n = c.kin.normal;
     PairForces {
         force_i: out.force_on_i(n),
         torque_i: (c.arms.0 * n).cross(out.ft) + out.m_roll,
         torque_j: (c.arms.1 * n).cross(out.ft) - out.m_roll,
         impulse_i: -dj * n,
-        loss: Loss::of(&out, &c.kin, dj, dt),
+        loss: Loss::of_with::<COHESION>(&out, &c.kin, dj, dt),
     }
 }
 
@@ -300,20 +314,34 @@ pub fn evaluate_wall(
     dt: f64,
     correct: bool,
 ) -> GrainForces {
-    let (out, dj) = law_and_impulse(law, &c.geo, &c.kin, state, new, dt, correct);
+    evaluate_wall_with::<true>(c, law, state, new, dt, correct)
+}
+
+/// [`evaluate_wall`], with cohesion looked at only if `COHESION` (see
+/// [`evaluate_pair_with`]).
+#[inline(always)]
+pub fn evaluate_wall_with<const COHESION: bool>(
+    c: &WallPair,
+    law: &PairLaw,
+    state: &mut ContactState,
+    new: bool,
+    dt: f64,
+    correct: bool,
+) -> GrainForces {
+    let (out, dj) = law_and_impulse::<COHESION>(law, &c.geo, &c.kin, state, new, dt, correct);
     let n = c.kin.normal;
     GrainForces {
         force: out.force_on_i(n),
         torque: (c.arm * n).cross(out.ft) + out.m_roll,
         impulse: -dj * n,
-        loss: Loss::of(&out, &c.kin, dj, dt),
+        loss: Loss::of_with::<COHESION>(&out, &c.kin, dj, dt),
     }
 }
 
 /// The law's output for a contact and, if `correct`, its edge-impulse correction (N s).
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn law_and_impulse(
+fn law_and_impulse<const COHESION: bool>(
     law: &PairLaw,
     geo: &PairGeometry,
     kin: &Kinematics,
@@ -322,7 +350,11 @@ fn law_and_impulse(
     dt: f64,
     correct: bool,
 ) -> (ContactOutput, f64) {
-    let out = law.evaluate(geo, kin, state);
+    let out = if COHESION {
+        law.evaluate(geo, kin, state)
+    } else {
+        law.evaluate_dry(geo, kin, state)
+    };
     let dj = if correct {
         edge_impulse(law, &out, kin, new, dt)
     } else {
@@ -382,4 +414,6 @@ pub struct Interactions {
     /// The largest gap at which a cohesive bond holds (m; `contact::pair::cohesion_reach`):
     /// wall contacts are sought out to it. 0 without one.
     pub reach: f64,
+    /// Some material pair has a cohesion law (else the laws' cohesion is not looked at).
+    pub cohesive: bool,
 }

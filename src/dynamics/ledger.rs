@@ -55,6 +55,28 @@ impl Loss {
     /// (N s) over a step `dt` (s).
     #[inline(always)]
     pub fn of(out: &ContactOutput, k: &Kinematics, dj: f64, dt: f64) -> Loss {
+        Self::of_with::<true>(out, k, dj, dt)
+    }
+
+    /// [`Self::of`]; without `COHESION` the cohesion law's parts are 0 (a run without
+    /// cohesion has none, and then adds nothing for them).
+    #[inline(always)]
+    pub fn of_with<const COHESION: bool>(
+        out: &ContactOutput,
+        k: &Kinematics,
+        dj: f64,
+        dt: f64,
+    ) -> Loss {
+        if !COHESION {
+            return Loss {
+                damping: (out.fn_viscous + dj / dt) * k.overlap_rate,
+                normal_elastic: out.fn_elastic * k.overlap_rate,
+                friction: -out.ft.dot(k.v_t),
+                rolling: -out.m_roll.dot(k.w_rel),
+                adhesion: 0.0,
+                cohesive_viscous: 0.0,
+            };
+        }
         Loss {
             damping: (out.fn_viscous + dj / dt) * k.overlap_rate,
             normal_elastic: out.fn_elastic * k.overlap_rate,

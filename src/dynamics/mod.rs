@@ -13,6 +13,7 @@ pub mod timestep;
 pub use integrator::VelocityVerlet;
 pub use interact::{
     GrainForces, GrainPair, Interactions, PairForces, StepStats, WallContact, WallPair,
-    evaluate_pair, evaluate_wall, grain_pair, grain_pair_close, grain_pair_for, wall_contact,
+    evaluate_pair, evaluate_pair_with, evaluate_wall, evaluate_wall_with, grain_pair,
+    grain_pair_close, grain_pair_for, wall_contact,
 };
 pub use state::{GrainState, Particles};

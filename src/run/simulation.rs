@@ -48,6 +48,7 @@ impl Simulation {
             correct_edges: false,
             losses: needs.losses,
             reach: crate::contact::pair::cohesion_reach(model),
+            cohesive: model.laws.cohesion.law != crate::model::CohesionLawKind::None,
         };
         let mut sim = Simulation {
             state: GrainState::new(model),

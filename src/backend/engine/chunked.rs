@@ -18,7 +18,7 @@ use std::ops::Range;
 
 use super::neighbours::{Entry, Hist, NeighbourList};
 use crate::contact::{ContactState, PairTable};
-use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair, grain_pair_close};
+use crate::dynamics::{GrainState, PairForces, StepStats, evaluate_pair_with, grain_pair_close};
 use crate::math::Vec3;
 
 /// What every pair evaluation of a step reads besides the grains and the pair's history.
@@ -34,6 +34,9 @@ pub struct Eval<'a> {
     pub losses: bool,
     /// The largest gap of a cohesive bond (m, `Interactions::reach`).
     pub reach: f64,
+    /// Some pair has a cohesion law (`Interactions::cohesive`): else the laws' cohesion is
+    /// not looked at.
+    pub cohesive: bool,
 }
 
 impl Eval<'_> {
@@ -95,7 +98,7 @@ fn eval_bonded(
 ) -> Option<(PairForces, (f64, f64))> {
     let c = grain_pair_close(s, i, j, d, cx.dt, cx.laws.uses_roll_inertia())?;
     let law = cx.laws.get(s.material[i], s.material[j]);
-    let p = evaluate_pair(&c, law, state, false, cx.dt, cx.correct);
+    let p = evaluate_pair_with::<true>(&c, law, state, false, cx.dt, cx.correct);
     if !state.bonded {
         ended(active, state);
         return None;
@@ -116,7 +119,11 @@ fn eval_close(
     match grain_pair_close(s, i, j, d, cx.dt, cx.laws.uses_roll_inertia()) {
         Some(c) => {
             let law = cx.laws.get(s.material[i], s.material[j]);
-            let p = evaluate_pair(&c, law, state, !*active, cx.dt, cx.correct);
+            let p = if cx.cohesive {
+                evaluate_pair_with::<true>(&c, law, state, !*active, cx.dt, cx.correct)
+            } else {
+                evaluate_pair_with::<false>(&c, law, state, !*active, cx.dt, cx.correct)
+            };
             *active = true;
             Some((p, (c.kin.overlap, c.d_min)))
         }

@@ -246,6 +246,7 @@ impl<S: Search> Engine<S> {
             correct: ia.correct_edges,
             losses: ia.losses,
             reach: ia.reach,
+            cohesive: ia.cohesive,
         };
         let base_step = *base_step;
         let n = s.len();

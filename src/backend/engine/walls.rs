@@ -11,7 +11,7 @@ use crate::contact::ContactState;
 use crate::dynamics::interact::WALL;
 use crate::dynamics::ledger::{WallFrame, WallLoad};
 use crate::dynamics::{
-    GrainForces, GrainState, StepStats, WallContact, evaluate_wall, wall_contact,
+    GrainForces, GrainState, StepStats, WallContact, evaluate_wall_with, wall_contact,
 };
 use crate::geometry::mesh::TriMeshData;
 use crate::geometry::mesh_contact::{MeshContact, MeshTopology, sphere_mesh_contacts};
@@ -373,7 +373,12 @@ impl WallPass<'_> {
         let (dt, correct) = (self.eval.dt, self.eval.correct);
         let pair = wall_contact(s, i, &wc, dt);
         let law = self.eval.laws.get(s.material[i], self.wall_material[w]);
-        let g = evaluate_wall(&pair, law, &mut slots[k].state, new, dt, correct);
+        let st = &mut slots[k].state;
+        let g = if self.eval.cohesive {
+            evaluate_wall_with::<true>(&pair, law, st, new, dt, correct)
+        } else {
+            evaluate_wall_with::<false>(&pair, law, st, new, dt, correct)
+        };
         if pc.overlap <= 0.0 && !slots[k].state.bonded {
             // the bond broke: the contact ends with no force
             slots.remove(k);

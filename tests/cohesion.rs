@@ -202,41 +202,46 @@ fn table(path: &std::path::Path) -> Vec<std::collections::HashMap<String, f64>> 
         .collect()
 }
 
+/// The small cohesive drum with `law`, written into `tmp` and run through the binary with
+/// `args` into `tmp/<law>`; returns that folder.
+fn run_drum(tmp: &std::path::Path, law: &str, args: &[&str]) -> std::path::PathBuf {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenarios/cohesion/small_drum.json");
+    let text = std::fs::read_to_string(&src).unwrap().replace(
+        r#""cohesion": {"law": "jkr"}"#,
+        &format!(r#""cohesion": {{"law": "{law}"}}"#),
+    );
+    let scenario = tmp.join(format!("{law}.json"));
+    std::fs::write(&scenario, text).unwrap();
+    let out = tmp.join(law);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mixdem"))
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{law}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
 /// The energy books close with every cohesion law: a drum of 400 cohesive grains (Bond
 /// numbers about 1) run through the binary, E − E₀ − W + D within 1% of the drum's work
 /// at the end (the issue's bound; measured 0.10–0.17%), with the adhesion booked in its own
 /// column (and the bridges' lubrication in its own).
 #[test]
 fn the_energy_books_close_with_every_cohesion_law() {
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenarios/cohesion/small_drum.json");
-    let text = std::fs::read_to_string(&src).unwrap();
     let tmp = std::env::temp_dir().join(format!("mixdem-cohesion-books-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     for law in ["jkr", "dmt", "sjkr", "liquid_bridge"] {
-        let scenario = tmp.join(format!("{law}.json"));
-        let text = text.replace(
-            r#""cohesion": {"law": "jkr"}"#,
-            &format!(r#""cohesion": {{"law": "{law}"}}"#),
-        );
-        std::fs::write(&scenario, text).unwrap();
-        let out = tmp.join(law);
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_mixdem"))
-            .args([
-                "run",
-                scenario.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-                "--threads",
-                "2",
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{law}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        let out = run_drum(&tmp, law, &["--threads", "2"]);
         let rows = table(&out.join("energy.csv"));
         let last = rows.last().unwrap();
         let (w, balance) = (last["wall_work_J"], last["balance_J"]);
@@ -262,35 +267,11 @@ fn the_energy_books_close_with_every_cohesion_law() {
 /// (a JKR neck, a liquid bridge held apart) are contact history, kept in the checkpoint.
 #[test]
 fn cohesive_runs_resume_bit_identically() {
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenarios/cohesion/small_drum.json");
-    let text = std::fs::read_to_string(&src).unwrap();
     let tmp = std::env::temp_dir().join(format!("mixdem-cohesion-resume-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let mixdem = || std::process::Command::new(env!("CARGO_BIN_EXE_mixdem"));
     for law in ["jkr", "liquid_bridge"] {
-        let scenario = tmp.join(format!("{law}.json"));
-        let text = text.replace(
-            r#""cohesion": {"law": "jkr"}"#,
-            &format!(r#""cohesion": {{"law": "{law}"}}"#),
-        );
-        std::fs::write(&scenario, text).unwrap();
-        let dir = tmp.join(law);
-        let o = mixdem()
-            .args([
-                "run",
-                scenario.to_str().unwrap(),
-                "--out",
-                dir.to_str().unwrap(),
-            ])
-            .args(["--checkpoint-every", "0.25", "--threads", "2"])
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{law}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        let dir = run_drum(&tmp, law, &["--checkpoint-every", "0.25", "--threads", "2"]);
         let again = tmp.join(format!("{law}-again"));
         std::fs::create_dir_all(&again).unwrap();
         for entry in std::fs::read_dir(&dir).unwrap() {

@@ -60,7 +60,11 @@ pub fn drum_angle(bo: f64, backend: BackendKind) -> f64 {
     });
     let axis = m.measures.axis.expect("the drum's axis");
     let end = m.control.settle_s + m.control.duration_s;
-    let omega = 20.0 * std::f64::consts::TAU / 60.0;
+    // the drum's own turning speed once it turns (only the Froude number reads it)
+    let omega = m.walls[0]
+        .motion
+        .as_ref()
+        .map_or(0.0, |mo| mo.angular_velocity(end).length());
     let mut s = simulation(&m, backend);
     let (mut sum, mut n) = (0.0, 0usize);
     let mut next = end - 1.0;

@@ -63,10 +63,7 @@ impl Jkr {
     /// The total JKR force (N, > 0 repulsive) of a bonded contact at overlap δ ≥ δ_c (m),
     /// on the stable branch, and y = √(a/a_c).
     pub fn jkr_force(&self, r: f64, overlap: f64) -> (f64, f64) {
-        let sc = self.scales(r);
-        let y = branch_root(overlap / sc.delta_star);
-        let y3 = y * y * y;
-        (sc.f_c * (y3 * y3 / 9.0 - 2.0 * y3 / 3.0), y)
+        on_branch(&self.scales(r), overlap)
     }
 
     /// Adhesion on top of the Hertz force; makes and breaks the bond (`s.bonded`).
@@ -75,11 +72,13 @@ impl Jkr {
         if overlap > 0.0 {
             s.bonded = true;
         }
-        if !s.bonded || overlap < self.separation(g.r_eff) {
+        // the scales once per contact: two cube roots
+        let sc = self.scales(g.r_eff);
+        if !s.bonded || overlap < -0.75 * sc.delta_star {
             s.bonded = false;
             return Cohesion::default();
         }
-        let (f, _) = self.jkr_force(g.r_eff, overlap);
+        let (f, _) = on_branch(&sc, overlap);
         let hertz = if overlap > 0.0 {
             4.0 / 3.0 * self.e_star * (g.r_eff * overlap).sqrt() * overlap
         } else {
@@ -88,7 +87,7 @@ impl Jkr {
         Cohesion {
             adhesive: f - hertz,
             viscous: 0.0,
-            friction_offset: 2.0 * self.scales(g.r_eff).f_c,
+            friction_offset: 2.0 * sc.f_c,
         }
     }
 
@@ -100,6 +99,14 @@ impl Jkr {
         let dd_dy = sc.delta_star * (y * y * y - 1.0);
         df_dy / dd_dy
     }
+}
+
+/// The JKR force (N) at overlap `overlap` (m) of a contact with scales `sc`, and y.
+#[inline]
+fn on_branch(sc: &JkrScales, overlap: f64) -> (f64, f64) {
+    let y = branch_root(overlap / sc.delta_star);
+    let y3 = y * y * y;
+    (sc.f_c * (y3 * y3 / 9.0 - 2.0 * y3 / 3.0), y)
 }
 
 /// The root y ≥ 1 of y⁴/4 − y = d (d ≥ −3/4), the stable branch of δ/δ* = d.
@@ -146,6 +153,16 @@ mod tests {
         )
     }
 
+    /// Two like grains of effective radius `r`.
+    fn pair(r: f64) -> PairGeometry {
+        PairGeometry {
+            r_eff: r,
+            m_eff: 1.0,
+            i_roll: 0.0,
+            radii: (2.0 * r, 2.0 * r),
+        }
+    }
+
     /// δ(a) and F(a) from the parametric closed form itself (not the scaled one).
     fn parametric(l: &Jkr, r: f64, a: f64) -> (f64, f64) {
         let pi = std::f64::consts::PI;
@@ -169,12 +186,7 @@ mod tests {
             let err = (got - f).abs() / sc.f_c;
             assert!(err < 5e-3, "a/a_c = {}: F = {got} against {f}", a / sc.a_c);
             // and through the law, bonded, on top of Hertz
-            let g = PairGeometry {
-                r_eff: r,
-                m_eff: 1.0,
-                i_roll: 0.0,
-                radii: (2.0 * r, 2.0 * r),
-            };
+            let g = pair(r);
             let mut s = ContactState {
                 bonded: true,
                 ..Default::default()
@@ -206,12 +218,7 @@ mod tests {
             f / sc.f_c
         );
         // past it the bond breaks, and stays broken until the grains touch again
-        let g = PairGeometry {
-            r_eff: r,
-            m_eff: 1.0,
-            i_roll: 0.0,
-            radii: (2.0 * r, 2.0 * r),
-        };
+        let g = pair(r);
         let mut s = ContactState {
             bonded: true,
             ..Default::default()
